@@ -1,0 +1,82 @@
+"""Physical checks of a case, run before anything is built: each failure is one line naming
+the field, its value and the limit (raised as CaseError)."""
+
+from __future__ import annotations
+
+from .wave_theory import breaking_limit_height, shoaling_coefficient, wavelength
+
+
+def _fail(field: str, value, limit: str):
+    from .config import CaseError
+
+    raise CaseError(f"field '{field}' = {value:g}: {limit}")
+
+
+def wave_height(cfg: dict) -> float:
+    """The paddle's target height H at depth d: wave.H, or wave.H0 shoaled to d."""
+    w, d = cfg["wave"], cfg["geometry"]["water_depth"]
+    return w["H"] if w["H"] > 0 else w["H0"] * shoaling_coefficient(w["T"], d)
+
+
+def paddle_travel(cfg: dict) -> float:
+    """Largest excursion of the paddle from its rest position [m]."""
+    from .wavemaker import PistonWavemaker
+
+    w = cfg["wave"]
+    motion = PistonWavemaker(wave_height(cfg), w["T"], cfg["geometry"]["water_depth"],
+                             ramp_periods=w["ramp_periods"], order=w["order"])
+    return motion.stroke / 2 + abs(motion.amplitude2)
+
+
+def check_physics(cfg: dict) -> None:
+    geo, num, kind = cfg["geometry"], cfg["numerics"], cfg["case"]["geometry"]
+    dx = num["dx"]
+    if kind == "dambreak":
+        if geo["column_width"] >= geo["length"]:
+            _fail("geometry.column_width", geo["column_width"],
+                  f"must be < geometry.length = {geo['length']:g} m")
+        if geo["column_height"] >= geo["height"]:
+            _fail("geometry.column_height", geo["column_height"],
+                  f"must be < geometry.height = {geo['height']:g} m (the walls)")
+        depth = geo["column_height"]
+    else:
+        depth = geo["water_depth"]
+        if depth >= geo["height"]:
+            _fail("geometry.water_depth", depth,
+                  f"must be < geometry.height = {geo['height']:g} m (the walls)")
+    if depth / dx < 8:
+        _fail("numerics.dx", dx, f"too coarse: needs at least 8 particles over the water "
+              f"depth, dx <= {depth / 8:g} m")
+    if kind != "flume":
+        return
+    w = cfg["wave"]
+    if w["H"] <= 0 and w["H0"] <= 0:
+        _fail("wave.H", w["H"], "a flume needs a wave: set wave.H (> 0) or wave.H0 (> 0)")
+    H, d, T = wave_height(cfg), depth, w["T"]
+    H_max = breaking_limit_height(T, d)
+    if H >= H_max:
+        _fail("wave.H" if w["H"] > 0 else "wave.H0", w["H"] or w["H0"],
+              f"too steep for depth {d:g} m: H must be < {H_max:.4g} m (Miche limit "
+              f"0.142 L tanh kd at the paddle)")
+    if H / dx < 5:
+        _fail("numerics.dx", dx, f"too coarse for the wave: needs H/dx >= 5, dx <= {H / 5:.4g} m")
+    travel = paddle_travel(cfg)
+    L = wavelength(T, d)
+    length = geo["length"]
+    if geo["beach_slope"] > 0:
+        if geo["beach_toe"] <= 2 * travel:
+            _fail("geometry.beach_toe", geo["beach_toe"],
+                  f"must be > {2 * travel:.3g} m (twice the paddle's excursion)")
+        length = geo["beach_toe"] + geo["height"] / geo["beach_slope"]
+    elif geo["length"] <= L:
+        _fail("geometry.length", geo["length"], f"must be > one wavelength, {L:.3g} m")
+    if travel >= 0.25 * length:
+        _fail("wave.H", H, f"paddle stroke {2 * travel:.3g} m does not fit in the tank "
+              f"(excursion must be < a quarter of its length, {0.25 * length:.3g} m)")
+    if cfg["absorber"]["start"] and not travel < cfg["absorber"]["start"] < length:
+        _fail("absorber.start", cfg["absorber"]["start"],
+              f"must lie inside the flume, between {travel:.3g} and {length:.3g} m")
+    for i, x in enumerate(cfg["gauges"]["x"]):
+        if not travel < x < length:
+            _fail(f"gauges.x[{i}]", x, f"gauge outside the flume: must lie between the "
+                  f"paddle's reach {travel:.3g} m and the end {length:.3g} m")

@@ -1,0 +1,125 @@
+"""The command line: ``taichi-sph run | info | render | analyze | sweep``."""
+
+import argparse
+import sys
+from pathlib import Path
+
+from .backend import ARCHES, BackendError
+from .config import CaseError, load_case
+
+
+def _case_args(p):
+    p.add_argument("case", help="built-in case name (cases/NAME.toml) or path to a TOML file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a case field, e.g. --set numerics.alpha=0.05 (repeatable)")
+    p.add_argument("--dx", type=float, help="particle spacing [m] (numerics.dx)")
+    p.add_argument("--t-end", type=float, help="simulated time [s] (case.t_end)")
+    p.add_argument("--snapshot-every", type=float, help="snapshot interval [s]")
+
+
+def _backend_args(p):
+    p.add_argument("--arch", choices=ARCHES, default="cpu", help="Taichi backend (default cpu)")
+    p.add_argument("--threads", type=int, help="CPU threads (default: all cores)")
+
+
+def _load(args):
+    overrides = list(args.overrides)
+    for flag, key in (("dx", "numerics.dx"), ("t_end", "case.t_end"),
+                      ("snapshot_every", "case.snapshot_every")):
+        if getattr(args, flag) is not None:
+            overrides.append(f"{key}={getattr(args, flag)!r}")
+    return load_case(args.case, overrides)
+
+
+def cmd_run(args):
+    from .backend import init_taichi
+    from .preflight import print_report
+    from .runner import default_out, run_case
+
+    cfg = _load(args)
+    out = Path(args.out) if args.out else default_out(cfg)
+    arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
+    print_report(cfg, arch=arch, measure=False)
+    summary = run_case(cfg, out, resume=args.resume, render=not args.no_render,
+                       progress=False if args.quiet else None)
+    print(f"{summary['status']}: {summary['steps']} steps to t = {summary['t']:.3f} s in "
+          f"{summary['wall_seconds']:.1f} s ({summary['particle_steps_per_second'] / 1e6:.2f} M "
+          f"particle-steps/s); run directory {out}")
+    return {"completed": 0, "interrupted": 130}.get(summary["status"], 1)
+
+
+def cmd_info(args):
+    from .backend import init_taichi
+    from .preflight import print_report
+
+    cfg = _load(args)
+    arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
+    print_report(cfg, arch=arch, measure=not args.no_measure)
+    return 0
+
+
+def cmd_render(args):
+    from .render import render_run
+
+    result = render_run(args.run_dir, zoom=args.zoom, fps=args.fps, width=args.width,
+                        every=args.every, vmax=args.vmax)
+    print(f"{len(result['frames'])} frames and {result['gif']} (|u| scale 0-{result['vmax']:g} m/s)")
+    return 0
+
+
+def cmd_analyze(args):
+    from .config import validate
+    from .runner import post_process
+    import tomllib
+
+    run_dir = Path(args.run_dir)
+    cfg = validate(tomllib.loads((run_dir / "case.toml").read_text()))
+    post_process(run_dir, cfg, render=False)
+    print(f"analysis written to {run_dir / 'summary.json'}")
+    return 0
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog="taichi-sph", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="run a case into a run directory")
+    _case_args(p)
+    _backend_args(p)
+    p.add_argument("--out", help="run directory (default renders/<case>)")
+    p.add_argument("--no-render", action="store_true", help="skip frames and GIF")
+    p.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.set_defaults(func=cmd_run)
+    p = sub.add_parser("info", help="pre-flight report of a case")
+    _case_args(p)
+    _backend_args(p)
+    p.add_argument("--no-measure", action="store_true", help="skip the measured warm-up")
+    p.set_defaults(func=cmd_info)
+    p = sub.add_parser("render", help="frames and GIF from a run directory")
+    p.add_argument("run_dir")
+    p.add_argument("--zoom", type=float, nargs=4, metavar=("X0", "X1", "Y0", "Y1"))
+    p.add_argument("--fps", type=int, default=10)
+    p.add_argument("--width", type=int, default=960)
+    p.add_argument("--every", type=int, default=1, help="use every n-th snapshot")
+    p.add_argument("--vmax", type=float, help="top of the |u| colour scale [m/s]")
+    p.set_defaults(func=cmd_render)
+    p = sub.add_parser("analyze", help="rerun the analysis of a run directory")
+    p.add_argument("run_dir")
+    p.set_defaults(func=cmd_analyze)
+    return parser
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (CaseError, BackendError) as err:
+        print(f"taichi-sph: error: {err}", file=sys.stderr)
+        return 2
+    except FileNotFoundError as err:
+        print(f"taichi-sph: error: {err.strerror}: {err.filename}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,22 @@
+"""Density diffusion (delta-SPH), Fourtakas et al. (2019) form (REFERENCE 4.8).
+
+An option the paper does not have: its authors name the equation-of-state pressure error as
+what to improve, and this term is today's standard cure. It adds to the continuity equation
+
+    d rho_i/dt += 2 delta h c0 (rho_i - rho_j + rho^H_ij) (r_ij . grad_i W_ij) / (r_ij^2 + phi^2) m_j / rho_j
+
+with rho^H_ij = rho0 [(1 + rho0 g (z_i - z_j) / B)^(1/7) - 1] the hydrostatic density difference,
+subtracted so that still water does not diffuse towards uniform density.
+"""
+
+import taichi as ti
+
+from .eos import GAMMA
+
+
+@ti.func
+def density_diffusion(rho_i, rho_j, m_j, r_ij, r2, gW, delta, h, c0, rho0, g, B):
+    """The delta-SPH term of one pair; g is the magnitude of gravity."""
+    rho_H = rho0 * ((1.0 + rho0 * g * r_ij[1] / B) ** (1.0 / GAMMA) - 1.0)
+    return (2.0 * delta * h * c0 * (rho_i - rho_j + rho_H) * r_ij.dot(gW)
+            / (r2 + 0.01 * h * h) * m_j / rho_j)
