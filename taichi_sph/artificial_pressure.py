@@ -2,6 +2,7 @@
 
 Adds (R_i + R_j) f_ij^n to the pressure term of the momentum equation, with
 f_ij = W(r_ij) / W(dx), n = 4, and R = 0.2 |p| / rho^2 for p < 0, 0.01 p / rho^2 for p > 0.
+The functions take P = p / rho^2, the pressure term each particle already carries.
 """
 
 import taichi as ti
@@ -12,15 +13,16 @@ EPS_POSITIVE = 0.01
 
 
 @ti.func
-def R(p, rho):
-    """The artificial-pressure coefficient of one particle."""
-    r = EPS_POSITIVE * p / (rho * rho)
-    if p < 0.0:
-        r = EPS_NEGATIVE * -p / (rho * rho)
+def R(P):
+    """The artificial-pressure coefficient of one particle, from P = p / rho^2."""
+    r = EPS_POSITIVE * P
+    if P < 0.0:
+        r = -EPS_NEGATIVE * P
     return r
 
 
 @ti.func
-def artificial_pressure(p_i, rho_i, p_j, rho_j, W_ij, W_dx):
+def artificial_pressure(P_i, P_j, W_ij, W_dx):
     """(R_i + R_j) (W_ij / W(dx))^4."""
-    return (R(p_i, rho_i) + R(p_j, rho_j)) * (W_ij / W_dx) ** N_EXPONENT
+    f = W_ij / W_dx
+    return (R(P_i) + R(P_j)) * (f * f) * (f * f)

@@ -138,16 +138,17 @@ class Walls:
                     p += ps.rho[i] * (g_vec - a_wall).dot(ps.x[k] - ps.x[i])
                 ps.p[k] = p
                 ps.rho[k] = eos.density(p, self.rho0, self.B)
+                ps.P[k] = p / ps.rho[k] ** 2
 
     @ti.kernel
-    def count_crossings(self) -> ti.i32:
-        """Fluid particles on the solid side of a wall (should be none)."""
+    def first_crossing(self) -> ti.i32:
+        """The lowest-numbered fluid particle on the solid side of a wall, or -1 (none)."""
         ps = self.ps
-        crossed = 0
+        first = ps.n_fluid
         for i in range(ps.n_fluid):
             if ps.kind[i] == FLUID:
                 for g in range(self.n_groups):
                     s, dist, d_n, inside = self.nearest(ps.x[i], g)
                     if d_n < 0.0:
-                        crossed += 1
-        return crossed
+                        ti.atomic_min(first, i)
+        return first if first < ps.n_fluid else -1

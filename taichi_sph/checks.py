@@ -64,19 +64,22 @@ def check_physics(cfg: dict) -> None:
     L = wavelength(T, d)
     length = geo["length"]
     if geo["beach_slope"] > 0:
-        if geo["beach_toe"] <= 2 * travel:
-            _fail("geometry.beach_toe", geo["beach_toe"],
-                  f"must be > {2 * travel:.3g} m (twice the paddle's excursion)")
         length = geo["beach_toe"] + geo["height"] / geo["beach_slope"]
     elif geo["length"] <= L:
         _fail("geometry.length", geo["length"], f"must be > one wavelength, {L:.3g} m")
-    if travel >= 0.25 * length:
-        _fail("wave.H", H, f"paddle stroke {2 * travel:.3g} m does not fit in the tank "
-              f"(excursion must be < a quarter of its length, {0.25 * length:.3g} m)")
-    if cfg["absorber"]["start"] and not travel < cfg["absorber"]["start"] < length:
-        _fail("absorber.start", cfg["absorber"]["start"],
-              f"must lie inside the flume, between {travel:.3g} and {length:.3g} m")
     for i, x in enumerate(cfg["gauges"]["x"]):
-        if not travel < x < length:
-            _fail(f"gauges.x[{i}]", x, f"gauge outside the flume: must lie between the "
-                  f"paddle's reach {travel:.3g} m and the end {length:.3g} m")
+        if not 0 < x < length:
+            _fail(f"gauges.x[{i}]", x, f"gauge outside the flume: must lie between the paddle "
+                  f"(0) and the end ({length:.3g} m)")
+    if cfg["absorber"]["start"] and not 0 < cfg["absorber"]["start"] < length:
+        _fail("absorber.start", cfg["absorber"]["start"],
+              f"must lie inside the flume, between 0 and {length:.3g} m")
+    ahead = [("the end of the flume", length)]
+    ahead += [("the beach toe", geo["beach_toe"])] if geo["beach_slope"] > 0 else []
+    ahead += [("the damping zone", cfg["absorber"]["start"])] if cfg["absorber"]["start"] else []
+    ahead += [(f"gauge g{i + 1}", x) for i, x in enumerate(cfg["gauges"]["x"])]
+    what, room = min(ahead, key=lambda a: a[1])
+    if travel >= 0.5 * room:
+        _fail("wave.H" if w["H"] > 0 else "wave.H0", w["H"] or w["H0"],
+              f"paddle stroke {2 * travel:.3g} m does not fit in the tank: its excursion must "
+              f"be < half the distance to {what} ({room:.3g} m)")

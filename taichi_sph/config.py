@@ -116,6 +116,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "output": {
         "render": Key(bool, True, "render frames and a GIF after the run"),
+        "vtk": Key(bool, True, "write ParaView files (vtk/NNNNN.vtu, vtk/particles.pvd)"),
         "checkpoint_every": Key(float, 0.5, "simulated time between checkpoints", "s",
                                 positive=True),
         "fps": Key(int, 10, "GIF frame rate", lo=1),

@@ -5,6 +5,11 @@ counts into cell starts, then scatter particle indices into ``order`` in index o
 The scatter and the prefix sum run serially so the order inside a cell, and with it every
 neighbour sum, is the same on every run: same input, same output bits.
 Particles outside the grid go to an extra last cell that no search visits.
+
+The first SPH pass of a step searches the 3x3 cells around each fluid particle and records
+its neighbours within 2h in a list (a Verlet list without skin, valid for the whole step since
+both passes use the same positions); the second pass reads the data of those ~25 neighbours
+only, instead of the ~60 candidates of the cells.
 """
 
 import taichi as ti
@@ -14,9 +19,10 @@ from .particles import INACTIVE
 
 @ti.data_oriented
 class NeighbourGrid:
-    def __init__(self, ps, domain, cell_size: float):
+    def __init__(self, ps, domain, cell_size: float, max_neighbours: int = 64):
         self.ps = ps
         n = ps.n
+        self.max_neighbours = max_neighbours
         x_min, x_max, y_min, y_max = domain
         self.origin = (x_min, y_min)
         self.cell_size = cell_size
@@ -28,6 +34,9 @@ class NeighbourGrid:
         self.start = ti.field(ti.i32, self.n_cells + 2)  # first entry of each cell in order
         self.cursor = ti.field(ti.i32, self.n_cells + 1)
         self.order = ti.field(ti.i32, n)                 # particle indices sorted by cell
+        self.n_neighbours = ti.field(ti.i32, ps.n_fluid)  # list length of each fluid particle
+        self.neighbours = ti.field(ti.i32, (ps.n_fluid, max_neighbours))
+        self.most_neighbours = ti.field(ti.i32, ())       # most any particle had this step
 
     @ti.func
     def cell_coords(self, x):
@@ -37,8 +46,13 @@ class NeighbourGrid:
     def inside(self, c):
         return 0 <= c[0] < self.nx and 0 <= c[1] < self.ny
 
-    @ti.kernel
     def build(self):
+        """Sort the particles into cells (the neighbour lists follow in the first pass)."""
+        self._sort()
+
+    @ti.kernel
+    def _sort(self):
+        self.most_neighbours[None] = 0
         for c in self.count:
             self.count[c] = 0
         for i in self.cell:  # cell of each particle
@@ -59,14 +73,32 @@ class NeighbourGrid:
             self.cursor[cell] += 1
 
     @ti.func
-    def for_neighbours(self, i, x: ti.template(), task: ti.template(), acc: ti.template()):
-        """Call task(i, j, acc) for every particle j != i in the 3x3 cells around x[i]."""
-        c = self.cell_coords(x[i])
+    def search_neighbours(self, i, task: ti.template(), acc: ti.template()):
+        """Find the particles within 2h of fluid particle i in the 3x3 cells around it, record
+        them in i's neighbour list and call task(i, j, r_ij, r2, acc) for each. The first pass
+        of a step calls this; later passes of the same step read the list."""
+        n = 0
+        c = self.cell_coords(self.ps.x[i])
         for d in ti.static(ti.grouped(ti.ndrange((-1, 2), (-1, 2)))):
             cc = c + d
             if self.inside(cc):
                 cell = cc[0] + cc[1] * self.nx
                 for k in range(self.start[cell], self.start[cell + 1]):
                     j = self.order[k]
-                    if j != i:
-                        task(i, j, acc)
+                    r_ij = self.ps.x[i] - self.ps.x[j]
+                    r2 = r_ij.norm_sqr()
+                    if 0.0 < r2 < self.cell_size**2:
+                        if n < self.max_neighbours:
+                            self.neighbours[i, n] = j
+                        n += 1
+                        task(i, j, r_ij, r2, acc)
+        self.n_neighbours[i] = ti.min(n, self.max_neighbours)
+        ti.atomic_max(self.most_neighbours[None], n)
+
+    @ti.func
+    def for_neighbours(self, i, task: ti.template(), acc: ti.template()):
+        """Call task(i, j, r_ij, r2, acc) for every neighbour j of i found by the search."""
+        for k in range(self.n_neighbours[i]):
+            j = self.neighbours[i, k]
+            r_ij = self.ps.x[i] - self.ps.x[j]
+            task(i, j, r_ij, r_ij.norm_sqr(), acc)

@@ -30,6 +30,7 @@ class Particles:
         self.u = ti.field(vec, n)        # velocity [m/s]
         self.rho = ti.field(real, n)     # density [kg/m^3]
         self.p = ti.field(real, n)       # pressure [Pa]
+        self.P = ti.field(real, n)       # p / rho^2, the pressure term of eq. 7
         self.m = ti.field(real, n)       # mass [kg per metre of span]
         self.kind = ti.field(ti.i32, n)  # FLUID, WALL, PADDLE, GHOST or INACTIVE
         self.x_rest = ti.field(vec, max(n_boundary, 1))  # boundary particles at t = 0

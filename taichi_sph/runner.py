@@ -77,9 +77,14 @@ def health(solver, setup, t: float) -> str | None:
         i = int(np.flatnonzero(lost)[0])
         return (f"{int(lost.sum())} fluid particle(s) left the domain by t = {t:.4f} s "
                 f"(particle {i} at x = {x[i].round(4).tolist()})")
-    crossed = solver.walls.count_crossings()
-    if crossed:
-        return f"{crossed} fluid particle(s) crossed a wall by t = {t:.4f} s"
+    most = solver.grid.most_neighbours[None]
+    if most > solver.grid.max_neighbours:
+        return (f"a fluid particle had {most} neighbours (room for "
+                f"{solver.grid.max_neighbours}) at t = {t:.4f} s: particles are clumping")
+    i = solver.walls.first_crossing()
+    if i >= 0:
+        return (f"fluid particle {i} crossed a wall by t = {t:.4f} s, at x = "
+                f"{x[i].round(4).tolist()}")
     return None
 
 
@@ -199,21 +204,32 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, render: bool = True,
     rd.write_summary(summary)
     if status != "completed":
         print(f"taichi-sph: run {status}: {message}; outputs kept in {out}", file=sys.stderr)
-    if status == "completed":
-        post_process(out, cfg, render=render)
+    post_process(out, cfg, render=render, analyze=status == "completed")
     return rd.read_summary()
 
 
-def post_process(out: Path, cfg: dict, render: bool = True):
-    """Analysis and rendering, which read only the run directory."""
-    if cfg["case"]["geometry"] == "flume" and cfg["gauges"]["x"]:
+def post_process(out: Path, cfg: dict, render: bool = True, analyze: bool = True):
+    """Analysis, rendering, ParaView files and the report: they read only the run directory."""
+    flume = cfg["case"]["geometry"] == "flume"
+    if analyze and flume and cfg["gauges"]["x"] and cfg["geometry"]["beach_slope"] == 0:
         from .stokes_check import analyze_run
 
         analyze_run(out)
+    if analyze and flume and cfg["geometry"]["beach_slope"] > 0:
+        from .breaker import analyze_breaking
+
+        analyze_breaking(out)
     if render and cfg["output"]["render"]:
         from .render import render_run
 
         render_run(out, fps=cfg["output"]["fps"])
+    if cfg["output"]["vtk"]:
+        from .vtk_output import write_vtk
+
+        write_vtk(out)
+    from .report import write_report
+
+    write_report(out)
 
 
 def _initial_summary(cfg, setup, solver, motion, names) -> dict:
@@ -227,6 +243,9 @@ def _initial_summary(cfg, setup, solver, motion, names) -> dict:
         "status": "running",
         "domain": {"x_min": x0, "x_max": x1, "y_min": y0, "y_max": y1},
         "still_water_level": setup.still_water_level,
+        "beach": ({"toe": cfg["geometry"]["beach_toe"], "slope": cfg["geometry"]["beach_slope"]}
+                  if cfg["case"]["geometry"] == "flume" and cfg["geometry"]["beach_slope"] > 0
+                  else None),
         "walls": [{"name": w.name, "points": w.points.tolist(), "moving": w.moving}
                   for w in setup.walls],
         "gauges": [{"name": n, "x": x} for n, x in zip(names, cfg["gauges"]["x"])],

@@ -24,7 +24,7 @@ from .artificial_pressure import artificial_pressure
 from .boundary import Walls, lennard_jones
 from .density_diffusion import density_diffusion
 from .geometry import Setup
-from .kernel import W, grad_W
+from .kernel import W_and_grad_W
 from .neighbours import NeighbourGrid
 from .particles import FLUID, GHOST, Particles
 from .smoothing_kernel import KAPPA, cubic_spline
@@ -91,44 +91,35 @@ class Solver:
     # --- per-pair physics, called for every neighbour j of fluid particle i ---------------
 
     @ti.func
-    def _continuity_pair(self, i, j, acc: ti.template()):
+    def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
         ps = self.ps
         if ps.kind[j] == FLUID or ps.kind[j] == GHOST:
-            r_ij = ps.x[i] - ps.x[j]
-            r2 = r_ij.norm_sqr()
-            if 0.0 < r2 < (KAPPA * self.h) ** 2:
-                r = ti.sqrt(r2)
-                gW = grad_W(r_ij, r, self.h)
-                u_ij = ps.u[i] - ps.u[j]
-                acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
-                if ti.static(self.diffusion):
-                    acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.m[j], r_ij, r2, gW,
-                                                  self.delta, self.h, self.c0, self.rho0,
-                                                  self.g, self.B)
-                acc.xsph += xsph(u_ij, ps.m[j], ps.rho[i], ps.rho[j], W(r, self.h))
+            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            u_ij = ps.u[i] - ps.u[j]
+            acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
+            if ti.static(self.diffusion):
+                acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.m[j], r_ij, r2, gW,
+                                              self.delta, self.h, self.c0, self.rho0,
+                                              self.g, self.B)
+            acc.xsph += xsph(u_ij, ps.m[j], ps.rho[i], ps.rho[j], w)
 
     @ti.func
-    def _momentum_pair(self, i, j, acc: ti.template()):
+    def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
         ps = self.ps
-        r_ij = ps.x[i] - ps.x[j]
-        r2 = r_ij.norm_sqr()
         if ps.kind[j] == FLUID or ps.kind[j] == GHOST:
-            if 0.0 < r2 < (KAPPA * self.h) ** 2:
-                r = ti.sqrt(r2)
-                gW = grad_W(r_ij, r, self.h)
-                u_ij = ps.u[i] - ps.u[j]
-                P = ps.p[i] / ps.rho[i] ** 2 + ps.p[j] / ps.rho[j] ** 2  # eq. 7
-                if ti.static(self.artificial_pressure):
-                    P += artificial_pressure(ps.p[i], ps.rho[i], ps.p[j], ps.rho[j],
-                                             W(r, self.h), self.W_dx)
-                if ti.static(self.walls.no_slip):  # the paper's no-slip wall (boundary.py)
-                    if ps.kind[j] == GHOST:
-                        u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
-                Pi = artificial_viscosity(u_ij, r_ij, r2, ps.rho[i], ps.rho[j], self.alpha,
-                                          self.h, self.c0)  # eq. 9
-                acc.a -= ps.m[j] * (P + Pi) * gW
-                acc.mu = ti.max(acc.mu, ti.abs(u_ij.dot(r_ij)) / (r2 + 0.01 * self.h**2))
-        elif 0.0 < r2 < self.lj_r0**2:  # a wall or paddle particle
+            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            u_ij = ps.u[i] - ps.u[j]
+            P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
+            if ti.static(self.artificial_pressure):
+                P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
+            if ti.static(self.walls.no_slip):  # the paper's no-slip wall (boundary.py)
+                if ps.kind[j] == GHOST:
+                    u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
+            Pi = artificial_viscosity(u_ij, r_ij, r2, ps.rho[i], ps.rho[j], self.alpha,
+                                      self.h, self.c0)  # eq. 9
+            acc.a -= ps.m[j] * (P + Pi) * gW
+            acc.mu = ti.max(acc.mu, ti.abs(u_ij.dot(r_ij)) / (r2 + 0.01 * self.h**2))
+        elif r2 < self.lj_r0**2:  # a wall or paddle particle
             acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
                                    self.lj_p1, self.lj_p2)
 
@@ -138,7 +129,7 @@ class Solver:
     def _continuity(self):
         for i in range(self.ps.n_fluid):
             acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]))
-            self.grid.for_neighbours(i, self.ps.x, self._continuity_pair, acc)
+            self.grid.search_neighbours(i, self._continuity_pair, acc)
             self.ps.drho[i] = acc.drho
             self.ps.u_xsph[i] = self.eps * acc.xsph
 
@@ -147,11 +138,13 @@ class Solver:
         for i in range(self.ps.n_fluid):
             self.ps.rho[i] += dt * self.ps.drho[i]
             self.ps.p[i] = eos.pressure(self.ps.rho[i], self.rho0, self.B)
+            self.ps.P[i] = self.ps.p[i] / self.ps.rho[i] ** 2
 
     @ti.kernel
     def _update_pressure(self):
         for i in range(self.ps.n_fluid):
             self.ps.p[i] = eos.pressure(self.ps.rho[i], self.rho0, self.B)
+            self.ps.P[i] = self.ps.p[i] / self.ps.rho[i] ** 2
 
     @ti.kernel
     def _momentum(self):
@@ -159,7 +152,7 @@ class Solver:
             self.stats[k] = 0.0
         for i in range(self.ps.n_fluid):
             acc = ti.Struct(a=ti.Vector([0.0, -self.g]), mu=0.0)
-            self.grid.for_neighbours(i, self.ps.x, self._momentum_pair, acc)
+            self.grid.for_neighbours(i, self._momentum_pair, acc)
             self.ps.a[i] = acc.a
             ti.atomic_max(self.stats[0], acc.a.norm())
             ti.atomic_max(self.stats[1], acc.mu)
@@ -192,13 +185,13 @@ class Solver:
         self.dt = self.next_dt()  # 7. time step
         return dt
 
+    @ti.kernel
     def next_dt(self) -> float:
         """dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
         DualSPHysics; REFERENCE 4.7)."""
-        a_max, mu_max, _ = self.stats.to_numpy()
-        dt_force = math.sqrt(self.h / max(a_max, 1e-12))
-        dt_cv = self.h / (self.c0 + self.h * mu_max)
-        return self.cfl * min(dt_force, dt_cv)
+        dt_force = ti.sqrt(self.h / ti.max(self.stats[0], 1e-12))
+        dt_cv = self.h / (self.c0 + self.h * self.stats[1])
+        return self.cfl * ti.min(dt_force, dt_cv)
 
     def restore(self, x, u, rho, t: float, dt: float, steps: int):
         """Put the fluid back to a checkpointed state (ghosts follow at the next step)."""
@@ -212,4 +205,6 @@ class Solver:
         self._set_paddle(t)
 
     def state(self) -> dict:
+        """Fluid and boundary particles at time t (the paddle moved to X0(t))."""
+        self._set_paddle(self.t)
         return self.ps.state()

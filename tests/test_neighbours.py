@@ -21,24 +21,33 @@ def searched(taichi_cpu):
     grid = NeighbourGrid(ps, (-0.02, 0.52, -0.02, 0.32), 2 * h)
     count = ti.field(ti.i32, n_fluid)
     index_sum = ti.field(ti.i64, n_fluid)
+    listed = ti.field(ti.i64, n_fluid)
 
     @ti.func
-    def visit(i, j, acc: ti.template()):
-        if (ps.x[i] - ps.x[j]).norm() < 2 * h:
-            acc[0] += 1
-            acc[1] += j
+    def visit(i, j, r_ij, r2, acc: ti.template()):
+        acc[0] += 1
+        acc[1] += j
 
     @ti.kernel
     def search():
         for i in range(n_fluid):
             acc = ti.Vector([0, 0], ti.i64)
-            grid.for_neighbours(i, ps.x, visit, acc)
+            grid.search_neighbours(i, visit, acc)
             count[i], index_sum[i] = acc[0], acc[1]
+
+    @ti.kernel
+    def from_lists():
+        for i in range(n_fluid):
+            acc = ti.Vector([0, 0], ti.i64)
+            grid.for_neighbours(i, visit, acc)
+            listed[i] = acc[1]
 
     grid.build()
     order1 = grid.order.to_numpy()
     grid.build()
     search()
+    from_lists()
+    np.testing.assert_array_equal(listed.to_numpy(), index_sum.to_numpy())
     xs = ps.x.to_numpy()[:ps.n_real].astype(np.float64)
     kinds = ps.kind.to_numpy()[:ps.n_real]
     return xs, kinds, h, n_fluid, count.to_numpy(), index_sum.to_numpy(), order1, grid, INACTIVE
@@ -47,7 +56,8 @@ def searched(taichi_cpu):
 def test_neighbour_sets_equal_brute_force(searched):
     """Every fluid particle finds exactly the particles within 2h that a brute-force O(N^2)
     search finds (compared as count and index sum), including particles on the domain edge;
-    a particle outside the grid finds none and is found by none. Exact: it is a set."""
+    a particle outside the grid finds none and is found by none; the recorded neighbour
+    lists give the same sets to the later pass. Exact: it is a set."""
     xs, kinds, h, n_fluid, count, index_sum, _, _, _ = searched
     d = np.linalg.norm(xs[:n_fluid, None, :] - xs[None, :, :], axis=2)
     inside = (xs[:, 0] > -0.02) & (xs[:, 0] < 0.52)
