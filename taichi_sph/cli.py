@@ -79,6 +79,24 @@ def cmd_analyze(args):
     return 0
 
 
+def cmd_sweep(args):
+    import os
+
+    from .sweep import conditions, parse_grid, run_sweep
+
+    common = [f"numerics.dx={args.dx!r}"] if args.dx else []
+    common += [f"case.t_end={args.t_end!r}"] if args.t_end else []
+    conds = conditions(args.cases, parse_grid(args.grid), args.base, common)
+    if not conds:
+        raise CaseError("sweep: name cases or give a --grid")
+    jobs = args.jobs or os.cpu_count() or 1
+    results = run_sweep(conds, Path(args.out), jobs, scheduler=args.scheduler)
+    for r in results:
+        print(f"  {r['name']}: {r['status']}{' (already done)' if r.get('skipped') else ''}")
+    print(f"table: {Path(args.out) / 'breakers.csv'}")
+    return 0 if all(r["status"] == "completed" for r in results) else 1
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="taichi-sph", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -103,6 +121,18 @@ def build_parser():
     p.add_argument("--every", type=int, default=1, help="use every n-th snapshot")
     p.add_argument("--vmax", type=float, help="top of the |u| colour scale [m/s]")
     p.set_defaults(func=cmd_render)
+    p = sub.add_parser("sweep", help="run many beach cases and gather their breaker indices")
+    p.add_argument("cases", nargs="*", help="cases run as they are (e.g. case1 case2 case3)")
+    p.add_argument("--grid", nargs="*", default=[], metavar="KEY=V1,V2",
+                   help="values to combine on the base case, e.g. wave.H0=0.06,0.08 "
+                        "geometry.beach_slope=0.1,0.2")
+    p.add_argument("--base", default="case1", help="case the grid is applied to")
+    p.add_argument("--dx", type=float, help="particle spacing for every run")
+    p.add_argument("--t-end", type=float, help="simulated time for every run")
+    p.add_argument("--jobs", type=int, help="runs at once (default: one per core)")
+    p.add_argument("--out", default="renders/sweep", help="directory of the sweep")
+    p.add_argument("--scheduler", help="Dask scheduler address (tcp://host:port) to run on")
+    p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("analyze", help="rerun the analysis of a run directory")
     p.add_argument("run_dir")
     p.set_defaults(func=cmd_analyze)

@@ -4,8 +4,8 @@ At a horizontal position x the surface is where the kernel-weighted fluid fracti
 
     phi(x, y) = sum_j V_j W(|(x, y) - x_j|, h),   V_j = dx^2,
 
-falls below 1/2, going up from the lowest fluid particle of the column: the top of the water
-that is connected to the bed. A lone drop of spray has phi = V W(0) = 0.27 < 1/2 and is not
+falls below 1/2, going up from the first wet level (phi >= 1/2) of the column: the top of the
+water that is connected to the bed. A lone drop of spray has phi = V W(0) = 0.27 < 1/2 and is not
 seen; a plunging jet over an air pocket is seen at the pocket's lower edge, as a resistance
 gauge that is wetted from below would see it.
 """
@@ -31,8 +31,11 @@ def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
         ys = np.arange(near[:, 1].min(), near[:, 1].max() + 2 * h, dy)
         r = np.hypot(x - near[:, 0][None, :], ys[:, None] - near[:, 1][None, :])
         phi = dx * dx * cubic_spline(r, h).sum(axis=1)
-        below = np.flatnonzero(phi < 0.5)
-        if len(below) == 0 or below[0] == 0:
+        wet = np.flatnonzero(phi >= 0.5)
+        if len(wet) == 0:
+            continue
+        below = wet[0] + np.flatnonzero(phi[wet[0]:] < 0.5)
+        if len(below) == 0:
             continue
         k = below[0]  # first dry level above the connected column; interpolate the crossing
         out[n] = ys[k - 1] + dy * (phi[k - 1] - 0.5) / (phi[k - 1] - phi[k])

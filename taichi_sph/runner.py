@@ -218,7 +218,7 @@ def post_process(out: Path, cfg: dict, render: bool = True, analyze: bool = True
     if analyze and flume and cfg["geometry"]["beach_slope"] > 0:
         from .breaker import analyze_breaking
 
-        analyze_breaking(out)
+        breaker_figures(out, cfg, analyze_breaking(out))
     if render and cfg["output"]["render"]:
         from .render import render_run
 
@@ -230,6 +230,26 @@ def post_process(out: Path, cfg: dict, render: bool = True, analyze: bool = True
     from .report import write_report
 
     write_report(out)
+
+
+def breaker_figures(out: Path, cfg: dict, breaker: dict):
+    """Free-surface profiles at successive times around breaking (the paper's Figs. 5-7) and
+    the velocity vectors of the advancing breaker (Fig. 8)."""
+    from .render import plot_profiles, plot_velocity_vectors
+
+    b = breaker[breaker["figures_use"]]
+    if b.get("x_b") is None:
+        b = breaker["max_height"]
+    if b.get("x_b") is None:
+        return
+    T, d = cfg["wave"]["T"], cfg["geometry"]["water_depth"]
+    geo = cfg["geometry"]
+    shore = geo["beach_toe"] + d / geo["beach_slope"]
+    times = b["t_b"] + T * np.array([-0.5, -0.25, 0.0, 0.125, 0.25, 0.375, 0.5])
+    plot_profiles(out, times.tolist(), out / "profiles.png",
+                  x_range=(geo["beach_toe"] - 0.5, shore + 0.3))
+    plot_velocity_vectors(out, b["t_b"] + T / 8, out / "vectors.png",
+                          zoom=(b["x_b"] - 0.4, b["x_b"] + 0.5, d - 0.25, d + 0.2))
 
 
 def _initial_summary(cfg, setup, solver, motion, names) -> dict:
@@ -248,6 +268,8 @@ def _initial_summary(cfg, setup, solver, motion, names) -> dict:
                   else None),
         "walls": [{"name": w.name, "points": w.points.tolist(), "moving": w.moving}
                   for w in setup.walls],
+        "absorber": ({"start": cfg["absorber"]["start"], "end": setup.domain[1]}
+                     if cfg["absorber"]["start"] else None),
         "gauges": [{"name": n, "x": x} for n, x in zip(names, cfg["gauges"]["x"])],
         "wave": wave_info(cfg, motion),
         "snapshots": [],
