@@ -122,6 +122,7 @@ def ours_worker(argv: list[str]) -> dict:
         solver.step()
     ti.sync()
     wall = time.perf_counter() - tic
+    profile = kernel_split(wall) if a.profile else None  # before to_numpy launches more
 
     nf = solver.ps.n_fluid
     x = solver.ps.x.to_numpy()[:nf]
@@ -136,8 +137,8 @@ def ours_worker(argv: list[str]) -> dict:
         "finite": bool(np.isfinite(x).all()),
         "offline_cache": os.environ.get("TI_OFFLINE_CACHE", "") != "0",
     }
-    if a.profile:
-        out["profile"] = kernel_split(wall)
+    if profile:
+        out["profile"] = profile
     return out
 
 
@@ -205,6 +206,7 @@ def ensure_pysph() -> str:
 def run_child(cmd: list[str], threads: int, timeout: float, log) -> dict | None:
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), TI_SKIP_VERSION_CHECK="ON")
     env.pop("TI_KERNEL_PROFILER", None)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     tic = time.perf_counter()
     try:
         r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout,
@@ -218,7 +220,10 @@ def run_child(cmd: list[str], threads: int, timeout: float, log) -> dict | None:
     log.flush()
     for line in reversed(r.stdout.splitlines()):
         if line.startswith(RESULT_TAG):
-            return json.loads(line[len(RESULT_TAG):])
+            result = json.loads(line[len(RESULT_TAG):])
+            result["loadavg_1min_before"] = load
+            result["omp_wait_policy"] = env.get("OMP_WAIT_POLICY")
+            return result
     tail = (r.stderr or r.stdout).strip().splitlines()[-3:]
     print(f"    failed (rc {r.returncode}): {' | '.join(tail)}", flush=True)
     return None
@@ -230,9 +235,9 @@ def ours_cmd(n, threads, steps, warmup, profile=False):
     return cmd + (["--profile"] if profile else [])
 
 
-def pysph_cmd(n, threads, steps, warmup, workdir):
+def pysph_cmd(n, threads, steps, warmup):
     return [str(venv_python()), str(PYSPH_WRAPPER), "--n", str(n), "--steps", str(steps),
-            "--warmup", str(warmup), "--threads", str(threads), "--workdir", str(workdir)]
+            "--warmup", str(warmup), "--threads", str(threads)]
 
 
 def stats(values: list[float]) -> dict:
@@ -311,6 +316,17 @@ def print_table(summary: dict):
         print(f"{nn:>15} {r['threads']:>3} {fmt_m(r['ours_particle_steps_per_s']):>20} "
               f"{fmt_m(r['pysph_particle_steps_per_s']):>20} {ratio:>6} "
               f"{jit if jit is None else f'{jit:.1f}':>5}  {split}")
+    rows = summary["rows"]
+    for r in rows:
+        one = next((q for q in rows if q["n_target"] == r["n_target"] and q["threads"] == 1),
+                   None)
+        sp, s1 = r["pysph_particle_steps_per_s"]["median"], None
+        if one:
+            s1 = one["pysph_particle_steps_per_s"]["median"]
+        if r["threads"] > 1 and sp and s1 and sp < 0.5 * s1:
+            print(f"note: PySPH at {r['threads']} threads is {s1 / sp:.0f}x slower than at 1 "
+                  f"(N ~ {r['n_target']}): OpenMP threads spinning on busy cores; is the "
+                  "machine quiet? (OMP_WAIT_POLICY=passive avoids it, docs/performance.md)")
     for t, codes in summary["flatness"].items():
         for code, f in codes.items():
             print(f"flatness ({code}, {t} thread(s)): cost per particle-step "
@@ -331,9 +347,9 @@ def machine() -> dict:
     except OSError:
         pass
     try:
-        import taichi as ti  # noqa: F401  (version only; no ti.init here)
+        from importlib.metadata import version
 
-        info["taichi"] = ".".join(map(str, ti.__version__))
+        info["taichi"] = version("taichi")
     except Exception:  # noqa: BLE001
         pass
     try:
@@ -372,10 +388,13 @@ def main(argv: list[str] | None = None) -> int:
     else:
         os.environ.pop("TI_OFFLINE_CACHE", None)
 
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else 0.0
+    if load > 0.5:
+        print(f"bench: load average {load:.1f} before the start: the machine is not quiet, "
+              "numbers will be noisy", flush=True)
     pysph_version = None if a.no_pysph else ensure_pysph()
     a.out.parent.mkdir(parents=True, exist_ok=True)
     log_path = a.out.with_suffix(".log")
-    workdir = HERE / ".pysph-runs"
     result = {
         "command": " ".join([Path(sys.argv[0]).name] + sys.argv[1:]) if argv is None
         else "bench.py " + " ".join(argv),
@@ -407,8 +426,8 @@ def main(argv: list[str] | None = None) -> int:
                               f"{r['particle_steps_per_s'] / 1e6:6.2f} M p-steps/s, "
                               f"jit {r['jit_s']:.1f} s", flush=True)
                     if not a.no_pysph:
-                        r = run_child(pysph_cmd(n, t, a.steps, a.warmup, workdir), t,
-                                      a.timeout, log)
+                        r = run_child(pysph_cmd(n, t, a.steps, a.warmup), t, a.timeout,
+                                      log)
                         if r:
                             r["repeat"] = rep
                             result["runs"].append(r)

@@ -100,7 +100,7 @@ class Solver:
             if ti.static(self.diffusion):
                 acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.m[j], r_ij, r2, gW,
                                               self.delta, self.h, self.c0, self.rho0,
-                                              self.g, self.B)
+                                              self.g)
             acc.xsph += xsph(u_ij, ps.m[j], ps.rho[i], ps.rho[j], w)
 
     @ti.func
