@@ -33,7 +33,9 @@ Two break-point definitions (REFERENCE 2.7: Smith & Kraus 1990, as the paper cit
     steeper than ``steep_face_deg`` (60 deg, over a 2 dx baseline) is used instead; the entry's
     ``criterion`` says which ("overturning" or "steep_face").
 ``max_height``: the point of maximum wave height. H(x) = max_t eta - min_t eta over the
-    developed waves at x (below); x_b = argmax H over x with h(x) >= ``min_depth`` (2 dx: a
+    developed waves at x (below); x_b = argmax H over the beach (x >= toe: seaward of it the
+    waves do not shoal, and numerical damping would put the maximum at the window's seaward
+    edge, as it did in case 2 at alpha = 0.01) with h(x) >= ``min_depth`` (2 dx: a
     shallower column holds fewer than two particle layers and its "height" is swash);
     H_b = H(x_b), h_b = h(x_b), t_b = time of the highest crest at x_b. Counted as a break
     point only if H drops shoreward of x_b to (1 - ``height_drop``) H_b = 0.8 H_b or less and
@@ -651,7 +653,9 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     e_win = np.where(in_win, eta, np.nan)
     with np.errstate(invalid="ignore"), _quiet():
         Hx = np.nanmax(e_win, axis=0) - np.nanmin(e_win, axis=0)
-    Hx = np.where(enough & wet_x & (np.sum(np.isfinite(e_win), axis=0) >= 2), Hx, np.nan)
+    on_beach = xs >= prof["toe"] if prof.get("toe") is not None else np.ones(len(xs), bool)
+    Hx = np.where(enough & wet_x & on_beach & (np.sum(np.isfinite(e_win), axis=0) >= 2), Hx,
+                  np.nan)
     mh = _null_definition()
     drop_ok = False
     if np.any(np.isfinite(Hx)):
