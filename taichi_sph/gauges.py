@@ -15,12 +15,22 @@ import numpy as np
 from .smoothing_kernel import cubic_spline
 
 
+def _phi(x, ys, near, dx, h):
+    """Fluid fraction at (x, y) for each y in ys, from the particles ``near`` x."""
+    r = np.hypot(x - near[:, 0][None, :], ys[:, None] - near[:, 1][None, :])
+    return dx * dx * cubic_spline(r, h).sum(axis=1)
+
+
 def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
-    """Height y of the free surface above each x in xs [m]; NaN where the column is dry."""
+    """Height y of the free surface above each x in xs [m]; NaN where the column is dry.
+
+    The column is scanned at dy = dx/2 (phi varies on the kernel's scale 2h = 2.6 dx), then
+    the crossing is resolved at dx/16 inside the bracketing step and interpolated linearly.
+    """
     pos = pos[np.isfinite(pos).all(axis=1)]
     xs = np.atleast_1d(np.asarray(xs, float))
     out = np.full(len(xs), np.nan)
-    dy = dx / 8
+    coarse, fine = dx / 2, dx / 16
     order = np.argsort(pos[:, 0])
     px = pos[order, 0]
     for n, x in enumerate(xs):
@@ -28,17 +38,19 @@ def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
         near = pos[order[lo:hi]]
         if len(near) == 0:
             continue
-        ys = np.arange(near[:, 1].min(), near[:, 1].max() + 2 * h, dy)
-        r = np.hypot(x - near[:, 0][None, :], ys[:, None] - near[:, 1][None, :])
-        phi = dx * dx * cubic_spline(r, h).sum(axis=1)
+        ys = np.arange(near[:, 1].min(), near[:, 1].max() + 2 * h + coarse, coarse)
+        phi = _phi(x, ys, near, dx, h)
         wet = np.flatnonzero(phi >= 0.5)
         if len(wet) == 0:
             continue
         below = wet[0] + np.flatnonzero(phi[wet[0]:] < 0.5)
         if len(below) == 0:
             continue
-        k = below[0]  # first dry level above the connected column; interpolate the crossing
-        out[n] = ys[k - 1] + dy * (phi[k - 1] - 0.5) / (phi[k - 1] - phi[k])
+        k = below[0]  # first dry level above the connected column: refine the crossing
+        yf = ys[k - 1] + fine * np.arange(9)
+        pf = _phi(x, yf, near, dx, h)
+        j = max(int(np.argmax(pf < 0.5)), 1)
+        out[n] = yf[j - 1] + fine * (pf[j - 1] - 0.5) / (pf[j - 1] - pf[j])
     return out
 
 
