@@ -10,7 +10,7 @@ from taichi_sph.wavemaker import PistonWavemaker
 # 2.5 d from the paddle, a damping zone from 1.5 m.
 FLUME = ("stokes", "numerics.dx=0.01", "geometry.water_depth=0.2", "geometry.height=0.35",
          "geometry.length=2.5", "wave.H=0.05", "wave.ramp_periods=1.0", "absorber.start=1.5",
-         "gauges.x=[0.5, 1.0]", "case.t_end=3.0", "case.snapshot_every=0.5")
+         "gauges.x=[0.5, 1.0]", "case.t_end=3.5", "case.snapshot_every=0.5")
 
 
 def test_paddle_moves_as_prescribed(run_small):
@@ -47,7 +47,7 @@ def test_wave_period_matches_paddle(run_small):
     (0.01 s = 1.25 % of T at each of the two crossings) and the ramp's transient."""
     out, summary, cfg = run_small(*FLUME)
     t, names, eta = read_gauges(out / "gauges.csv")
-    sel = t > 1.2
+    sel = t > 1.0
     e = eta[sel, 0] - eta[sel, 0].mean()
     ts = t[sel]
     up = np.flatnonzero((e[:-1] < 0) & (e[1:] >= 0))
