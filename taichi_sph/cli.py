@@ -68,9 +68,8 @@ def cmd_render(args):
 
 
 def cmd_analyze(args):
-    from .config import validate
+    from .config import tomllib, validate
     from .runner import post_process
-    import tomllib
 
     run_dir = Path(args.run_dir)
     cfg = validate(tomllib.loads((run_dir / "case.toml").read_text()))

@@ -107,3 +107,16 @@ def test_sigterm_checkpoints_and_exits(tmp_path):
     assert code == 130 and summary["status"] == "interrupted", proc.stderr.read()
     assert (out / "checkpoint" / "state.npz").exists()
     assert not list(out.rglob("*.tmp"))
+
+
+def test_missing_gpu_is_a_clear_error():
+    """--arch gpu on a machine without CUDA or Vulkan says so in one line, exit 2, instead of
+    the segfault that ti.gpu gives here (shared/TAICHI_NOTES.md). Skipped where a GPU exists."""
+    env = dict(os.environ, TI_SKIP_VERSION_CHECK="ON")
+    proc = subprocess.run([sys.executable, "-m", "taichi_sph.cli", "info", "dambreak",
+                           "--arch", "gpu", "--no-measure"], env=env, capture_output=True,
+                          text=True, timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("a GPU backend is available here")
+    assert proc.returncode == 2
+    assert "no cuda or vulkan device available" in proc.stderr.strip().splitlines()[-1]
