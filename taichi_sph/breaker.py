@@ -38,8 +38,10 @@ Two break-point definitions (REFERENCE 2.7: Smith & Kraus 1990, as the paper cit
     edge, as it did in case 2 at alpha = 0.01) with h(x) >= ``min_depth`` (2 dx: a
     shallower column holds fewer than two particle layers and its "height" is swash);
     H_b = H(x_b), h_b = h(x_b), t_b = time of the highest crest at x_b. Counted as a break
-    point only if H drops shoreward of x_b to (1 - ``height_drop``) H_b = 0.8 H_b or less and
-    H_b >= max(2 dx, 0.1 H0); otherwise its values are null.
+    point only if H drops shoreward of x_b to (1 - ``height_drop``) H_b = 0.8 H_b or less,
+    H_b >= max(2 dx, 0.1 H0) and H_b / h_b >= 0.5 (``MIN_GAMMA``: a wave that only decays up
+    the slope from the toe has its maximum there, in water far too deep to break: McCowan's
+    limit is 0.78); otherwise its values are null.
 
 The figures (:mod:`taichi_sph.breaker_plots`) use ``incipient`` (``figures_use``): it is the
 Smith & Kraus break point the paper compares with Weggel and Munk; ``max_height`` is shown
@@ -105,6 +107,7 @@ from .smoothing_kernel import KAPPA, cubic_spline
 from .wave_theory import deep_water_wavelength, group_velocity, wavelength
 
 WET = 0.5  #: phi at the free surface (as in gauges.free_surface)
+MIN_GAMMA = 0.5  #: a maximum of H where H/h is below this is no break point (McCowan: 0.78)
 DEFINITIONS = ("incipient", "max_height")
 FIGURES_USE = "incipient"
 
@@ -664,7 +667,8 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
         shoreward = Hx[ib + 1:]
         shoreward = shoreward[np.isfinite(shoreward)]
         drop_ok = bool(len(shoreward) and shoreward.min() <= (1 - height_drop) * H_b
-                       and H_b >= max(2 * dx, 0.1 * (H0 or 0.0)))
+                       and H_b >= max(2 * dx, 0.1 * (H0 or 0.0))
+                       and H_b >= MIN_GAMMA * depth[ib])
         result["evidence"]["H_max"] = {"x": float(xs[ib]), "H": H_b, "height_drop": drop_ok}
         if drop_ok:
             it = int(np.nanargmax(e_win[:, ib]))
