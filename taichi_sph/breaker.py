@@ -29,6 +29,8 @@ Two break-point definitions (REFERENCE 2.7: Smith & Kraus 1990, as the paper cit
     crest: x_b is the crest (max eta) within half a local wavelength seaward of the jet tip,
     t_b the snapshot time, H_b = crest eta - the lowest eta within one local wavelength
     seaward of the crest (the height of that wave, read from that one profile), h_b = h(x_b).
+    An overhang on a wave with H/h < 0.5 (``MIN_GAMMA``) is surface noise, not breaking, and
+    is skipped (case 2 at dx = 0.01 m had one at h = 0.29 m).
     If no snapshot overturns (a spilling breaker), the first snapshot whose front face is
     steeper than ``steep_face_deg`` (60 deg, over a 2 dx baseline) is used instead; the entry's
     ``criterion`` says which ("overturning" or "steep_face").
@@ -107,7 +109,7 @@ from .smoothing_kernel import KAPPA, cubic_spline
 from .wave_theory import deep_water_wavelength, group_velocity, wavelength
 
 WET = 0.5  #: phi at the free surface (as in gauges.free_surface)
-MIN_GAMMA = 0.5  #: a maximum of H where H/h is below this is no break point (McCowan: 0.78)
+MIN_GAMMA = 0.5  #: a wave with H/h below this does not break (McCowan's limit is 0.78)
 DEFINITIONS = ("incipient", "max_height")
 FIGURES_USE = "incipient"
 
@@ -687,6 +689,8 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
             if ct is None or not eta[n][ct[0]] > 0:
                 continue
             ic, it = ct
+            if eta[n][ic] - eta[n][it] < MIN_GAMMA * depth[ic]:
+                continue  # an overhang of surface noise in water too deep to break
             developed = ts[n] >= t_dev[ic] - 1e-9 and ts[n] <= t_end + 1e-9
             events.append((n, r, ic, it, developed))
     dev_events = [e for e in events if e[4]] or events
