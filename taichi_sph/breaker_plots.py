@@ -33,7 +33,7 @@ DEF_STYLE = {"incipient": dict(marker="o", fillstyle="full", label="incipient (o
              "max_height": dict(marker="s", fillstyle="none", label="max. wave height")}
 TYPE_MARKER = {"spilling": "o", "plunging": "v", "surging/collapsing": "^", "none": "x"}
 PER_DEF = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel")
-COLUMNS = (["name", "slope", "H0", "T", "L0", "H0_over_L0", "xi0", "type_predicted",
+COLUMNS = (["name", "dx", "slope", "H0", "T", "L0", "H0_over_L0", "xi0", "type_predicted",
             "type_observed", "figures_use", "omega_b_munk", "omega_b_komar_gaughan"]
            + [f"{d}_{k}" for d in DEFINITIONS for k in PER_DEF])
 H0L0_LIMIT = 0.142  # deep-water steepness limit (Miche), REFERENCE 2.8
@@ -43,7 +43,8 @@ H0L0_LIMIT = 0.142  # deep-water steepness limit (Miche), REFERENCE 2.8
 def cases_from_runs(run_dirs) -> list[dict]:
     """One row per run directory from its ``summary["breaker"]`` (analysed if missing).
 
-    Keys: ``COLUMNS`` (name = summary["case"] or the directory name; per definition
+    Keys: ``COLUMNS`` (name = the run directory's name, which tells the conditions of a
+    sweep apart, where the case name is the same for all; per definition
     ``<definition>_<x_b|t_b|H_b|h_b|gamma_b|omega_b|gamma_b_weggel>``); None where unknown.
     """
     rows = []
@@ -55,7 +56,7 @@ def cases_from_runs(run_dirs) -> list[dict]:
             from .breaker import analyze_breaking
 
             br = analyze_breaking(rd)
-        row = {"name": summary.get("case") or rd.name}
+        row = {"name": rd.name, "dx": summary.get("dx")}
         for k in ("slope", "H0", "T", "L0", "H0_over_L0", "xi0", "type_predicted",
                   "type_observed", "figures_use", "omega_b_munk", "omega_b_komar_gaughan"):
             row[k] = br.get(k)

@@ -27,7 +27,9 @@ def conditions(cases: list[str], grid: dict[str, list[float]], base: str,
     keys = sorted(grid)
     for values in itertools.product(*(grid[k] for k in keys)) if keys else ():
         overrides = [f"{k}={v!r}" for k, v in zip(keys, values)] + list(common)
-        tag = "_".join(f"{k.split('.')[-1]}{v:g}" for k, v in zip(keys, values))
+        named = [(k, v) for k, v in zip(keys, values) if len(grid[k]) > 1] or \
+            list(zip(keys, values))  # name a condition by the values that vary
+        tag = "_".join(f"{k.split('.')[-1]}{v:g}" for k, v in named)
         out.append({"name": f"{Path(base).stem}_{tag}", "case": base, "overrides": overrides})
     return out
 
