@@ -208,7 +208,6 @@ def indices_plot(cases, path, *, g=G):
              label="Komar & Gaughan (1972)")
 
     for c, col in zip(cases, colours):
-        name = c.get("name", "")
         T = _num(c.get("T"))
         for d in DEFINITIONS:
             st = DEF_STYLE[d]

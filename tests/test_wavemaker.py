@@ -187,7 +187,7 @@ def test_order2_stroke_matches_refined_extremum():
     is within the sampling error (<= 1.2e-8 relative of the amplitude), tolerance 1e-7 relative.
     """
     wm = PistonWavemaker(0.1, T_PAPER, 0.3)
-    a1, a2, s = wm.amplitude1, wm.amplitude2, wm.sigma
+    a1, a2 = wm.amplitude1, wm.amplitude2
     phi = 0.5 * math.pi
     for _ in range(20):
         f = a1 * math.cos(phi) + 2 * a2 * math.cos(2 * phi)
