@@ -25,6 +25,7 @@ Internal entry points (what the subprocesses run): ``bench.py _ours ...``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime
 import json
 import math
@@ -89,8 +90,8 @@ def ours_worker(argv: list[str]) -> dict:
 
     import numpy as np
 
-    from taichi_sph.backend import init_taichi
-    from taichi_sph.config import load_case
+    from taichi_sph.case.loading import load_case
+    from taichi_sph.run.backend import init_taichi
 
     base = load_case(CASE)
     dx = float(f"{dx_for(base, a.n):.6g}")
@@ -99,11 +100,10 @@ def ours_worker(argv: list[str]) -> dict:
     arch = init_taichi("cpu", threads=a.threads, precision=cfg["numerics"]["precision"])
     import taichi as ti
 
-    from taichi_sph.runner import build_setup
-    from taichi_sph.solver import Solver
+    from taichi_sph.case import geometry
+    from taichi_sph.sph.solver import Solver
 
-    setup, motion = build_setup(cfg)
-    solver = Solver(setup, cfg, motion)
+    solver = Solver(geometry.build(cfg), cfg)
     ti.sync()
     setup_s = time.perf_counter() - tic
 
@@ -352,12 +352,10 @@ def machine() -> dict:
         info["taichi"] = version("taichi")
     except Exception:  # noqa: BLE001
         pass
-    try:
+    with contextlib.suppress(OSError):
         info["git_commit"] = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True
         ).stdout.strip()
-    except OSError:
-        pass
     return info
 
 

@@ -131,7 +131,8 @@ def main():
         "h_range": [float(fluid.h.min()), float(fluid.h.max())],
         "kernel": type(app.solver.kernel).__name__,
         "integrator": type(app.solver.integrator).__name__,
-        "openmp": bool(get_config().use_openmp), "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),
+        "openmp": bool(get_config().use_openmp),
+        "omp_num_threads": os.environ.get("OMP_NUM_THREADS"),
     }
     print(RESULT_TAG + json.dumps(result), flush=True)
 

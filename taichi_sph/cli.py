@@ -4,8 +4,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from .backend import ARCHES, BackendError
-from .config import CaseError, load_case
+from .case.loading import load_case
+from .case.schema import CaseError
+from .run.backend import ARCHES, BackendError
 
 
 def _case_args(p):
@@ -32,16 +33,17 @@ def _load(args):
 
 
 def cmd_run(args):
-    from .backend import init_taichi
-    from .preflight import print_report
-    from .runner import default_out, run_case
+    from .postprocess import post_process
+    from .run.backend import init_taichi
+    from .run.loop import default_out, run_case
+    from .run.preflight import print_preflight
 
     cfg = _load(args)
     out = Path(args.out) if args.out else default_out(cfg)
     arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
-    print_report(cfg, arch=arch, measure=False)
-    summary = run_case(cfg, out, resume=args.resume, render=not args.no_render,
-                       progress=False if args.quiet else None)
+    print_preflight(cfg, arch=arch, measure=False)
+    summary = run_case(cfg, out, resume=args.resume, progress=False if args.quiet else None)
+    post_process(out, render=not args.no_render, analyze=summary["status"] == "completed")
     print(f"{summary['status']}: {summary['steps']} steps to t = {summary['t']:.3f} s in "
           f"{summary['wall_seconds']:.1f} s ({summary['particle_steps_per_second'] / 1e6:.2f} M "
           f"particle-steps/s); run directory {out}")
@@ -49,31 +51,30 @@ def cmd_run(args):
 
 
 def cmd_info(args):
-    from .backend import init_taichi
-    from .preflight import print_report
+    from .run.backend import init_taichi
+    from .run.preflight import print_preflight
 
     cfg = _load(args)
     arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
-    print_report(cfg, arch=arch, measure=not args.no_measure)
+    print_preflight(cfg, arch=arch, measure=not args.no_measure)
     return 0
 
 
 def cmd_render(args):
-    from .render import render_run
+    from .viz.frames import render_run
 
     result = render_run(args.run_dir, zoom=args.zoom, fps=args.fps, width=args.width,
                         every=args.every, vmax=args.vmax)
-    print(f"{len(result['frames'])} frames and {result['gif']} (|u| scale 0-{result['vmax']:g} m/s)")
+    print(f"{len(result['frames'])} frames and {result['gif']} "
+          f"(|u| scale 0-{result['vmax']:g} m/s)")
     return 0
 
 
 def cmd_analyze(args):
-    from .config import tomllib, validate
-    from .runner import post_process
+    from .postprocess import post_process
 
     run_dir = Path(args.run_dir)
-    cfg = validate(tomllib.loads((run_dir / "case.toml").read_text()))
-    post_process(run_dir, cfg, render=False)
+    post_process(run_dir, render=False)
     print(f"analysis written to {run_dir / 'summary.json'}")
     return 0
 

@@ -15,7 +15,8 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .config import CaseError, apply_override, defaults, load_case
+from .case.loading import apply_override, load_case
+from .case.schema import CaseError, defaults
 
 
 def conditions(cases: list[str], grid: dict[str, list[float]], base: str,
@@ -91,7 +92,7 @@ def run_sweep(conds: list[dict], out_dir: Path, jobs: int,
 
 def gather(out_dir: Path, run_dirs: list[Path]) -> Path:
     """breakers.csv and the figures from every completed run with a breaker analysis."""
-    from .breaker_plots import cases_from_runs, classification_chart, indices_plot, write_table
+    from .viz.breaker_plots import cases_from_runs, classification_chart, indices_plot, write_table
 
     done = [d for d in run_dirs if (d / "summary.json").exists()
             and "breaker" in json.loads((d / "summary.json").read_text())]

@@ -6,7 +6,7 @@ import pytest
 @pytest.fixture(scope="session")
 def taichi_cpu():
     """ti.init on the CPU with a fixed thread count, so runs are bitwise reproducible."""
-    from taichi_sph.backend import init_taichi
+    from taichi_sph.run.backend import init_taichi
 
     init_taichi("cpu", threads=2, precision="f32")
     import taichi as ti
@@ -17,8 +17,7 @@ def taichi_cpu():
 @pytest.fixture(scope="session")
 def run_small(taichi_cpu, tmp_path_factory):
     """Run a built-in case (with overrides) once per session and cache its run directory."""
-    from taichi_sph.config import load_case
-    from taichi_sph.runner import run_case
+    from taichi_sph import load_case, simulate
 
     cache = {}
 
@@ -27,7 +26,7 @@ def run_small(taichi_cpu, tmp_path_factory):
         if key not in cache:
             out = tmp_path_factory.mktemp(case)
             cfg = load_case(case, list(overrides))
-            cache[key] = (out, run_case(cfg, out, render=render, progress=False), cfg)
+            cache[key] = (out, simulate(cfg, out, render=render).read_summary(), cfg)
         return cache[key]
 
     return run

@@ -4,7 +4,7 @@ and the run's frames and GIF are there, one per snapshot, of the asked size."""
 import numpy as np
 from PIL import Image
 
-from taichi_sph.geometry import distance_to_polyline
+from taichi_sph.case.geometry import distance_to_polyline
 from taichi_sph.rundir import load_snapshot
 
 # case 2's beach with a shallower flume (0.2 m) so that it runs in well under a minute

@@ -1,4 +1,5 @@
-"""Breaker analysis (breaker.py, breaker_plots.py) on synthetic particle sets, no simulation.
+"""Breaker analysis (analysis/breaking.py, overturning.py; viz/breaker_plots.py) on synthetic
+particle sets, no simulation.
 
 Particles sit on columns of spacing dx = 0.01 over a 1/10 beach (toe x = 0.3 m, still water
 0.2 m, shoreline x = 2.3 m). Each column is filled from the bed up to a prescribed surface
@@ -12,12 +13,17 @@ import math
 import numpy as np
 import pytest
 
-from taichi_sph.breaker import (analyze_breaking, detect_overturning, fluid_fraction,
-                                wet_intervals)
-from taichi_sph.breaker_plots import (cases_from_runs, classification_chart, indices_plot,
-                                      write_table)
-from taichi_sph.geometry import lattice
-from taichi_sph.wave_theory import deep_water_wavelength, wavelength
+from taichi_sph.analysis.breaking import analyze_breaking
+from taichi_sph.analysis.overturning import detect_overturning, wet_intervals
+from taichi_sph.analysis.surface import fluid_fraction
+from taichi_sph.case.geometry import lattice
+from taichi_sph.viz.breaker_plots import (
+    cases_from_runs,
+    classification_chart,
+    indices_plot,
+    write_table,
+)
+from taichi_sph.waves.theory import deep_water_wavelength, wavelength
 
 DX = 0.01
 H = 1.3 * DX

@@ -1,16 +1,16 @@
-"""Tests for taichi_sph.breaker_formulas against /work/shared/REFERENCE.md sections 2 and 3."""
+"""Tests for taichi_sph.breaker_formulas against docs/references.md sections 2 and 3."""
 
 import math
 
 import pytest
 
-from taichi_sph import breaker_formulas as bf
-from taichi_sph.wave_theory import G, deep_water_wavelength
+from taichi_sph.waves import breaker_formulas as bf
+from taichi_sph.waves.theory import G, deep_water_wavelength
 
 T_PAPER = 0.8  # s
-L0 = deep_water_wavelength(T_PAPER)  # 0.9992 m, as used by REFERENCE 2.8
+L0 = deep_water_wavelength(T_PAPER)  # 0.9992 m, as used by docs/references.md 2.8
 
-# REFERENCE 2.8: slope m, H0 [m], xi0, class, Omega_b Munk, Omega_b K&G, Weggel a, b,
+# docs/references.md 2.8: slope m, H0 [m], xi0, class, Omega_b Munk, Omega_b K&G, Weggel a, b,
 # gamma_b Weggel (Hb = Munk Hb), gamma_b Weggel (Hb = K&G Hb)
 TABLE_2_8 = [
     (1 / 5, 0.06, 0.816, "plunging", 0.774, 0.983, 42.82, 1.529, 1.212, 1.127),
@@ -24,7 +24,7 @@ def test_table_2_8(m, H0, xi0, cls, munk, kg, a, b, g_munk, g_kg):
     """Iribarren xi0, Battjes class, Munk and Komar-Gaughan Omega_b, Weggel a, b and gamma_b
     for the paper's three cases (T = 0.8 s, L0 = 0.9992 m).
 
-    REFERENCE 2.8 table.  Tolerance half a unit in the last printed digit: 5e-4 for
+    docs/references.md 2.8 table.  Tolerance half a unit in the last printed digit: 5e-4 for
     3-decimal columns, 5e-3 for Weggel's a (2 decimals).  gamma_b uses Hb = Omega_b H0
     from Munk and from Komar & Gaughan, as the table's column headers say.
     """
@@ -42,12 +42,13 @@ def test_table_2_8(m, H0, xi0, cls, munk, kg, a, b, g_munk, g_kg):
     assert bf.weggel_gamma_b(om_kg * H0, T_PAPER, m) == pytest.approx(g_kg, abs=5e-4)
 
 
-@pytest.mark.parametrize("m,H0,xi0_paper", [(1 / 5, 0.06, 0.816), (1 / 5, 0.10, 0.632), (1 / 10, 0.08, 0.354)])
+@pytest.mark.parametrize("m,H0,xi0_paper",
+                         [(1 / 5, 0.06, 0.816), (1 / 5, 0.10, 0.632), (1 / 10, 0.08, 0.354)])
 def test_paper_table_1_iribarren_with_L0_1m(m, H0, xi0_paper):
     """The paper's Table 1 xi0 values follow from L0 = 1.000 m (its rounded L0).
 
     Tolerance 5e-4 (3 printed decimals).  Case 3 gives 0.354 with L0 = 1.000 m but
-    0.353 with the exact L0 = 0.9992 m (REFERENCE 2.8); both classify as spilling.
+    0.353 with the exact L0 = 0.9992 m (docs/references.md 2.8); both classify as spilling.
     """
     assert bf.iribarren(m, H0, 1.0) == pytest.approx(xi0_paper, abs=5e-4)
 
@@ -72,7 +73,8 @@ def test_weggel_limits_and_inverse():
 
 
 def test_weggel_si_coefficient_matches_spm_us_units():
-    """Weggel's SI a = 43.8 (1 - e^{-19m}) is SPM's 1.36 g (1 - e^{-19m}) with g in ft/s^2 (REFERENCE 2.1).
+    """Weggel's SI a = 43.8 (1 - e^{-19m}) is SPM's 1.36 g (1 - e^{-19m}) with g in ft/s^2
+    (docs/references.md 2.1).
 
     1.36 * 32.17 = 43.75 vs 43.8: agreement to the 3 significant figures of 43.8, so
     relative tolerance 2e-3 (the rounding of 43.8 and 1.36).
@@ -82,7 +84,8 @@ def test_weggel_si_coefficient_matches_spm_us_units():
 
 
 def test_komar_gaughan_dimensional_form():
-    """Komar & Gaughan: Omega_b = 0.56 (H0/L0)^{-1/5} is Hb = 0.388 g^{1/5} (T H0^2)^{2/5} (REFERENCE 2.3).
+    """Komar & Gaughan: Omega_b = 0.56 (H0/L0)^{-1/5} is Hb = 0.388 g^{1/5} (T H0^2)^{2/5}
+    (docs/references.md 2.3).
 
     Exact algebra with coefficient 0.56 (2 pi)^{-1/5} = 0.38803; checked against the
     printed 0.388, so tolerance 1.3e-3 relative (half a unit of the 3rd decimal).
@@ -94,12 +97,14 @@ def test_komar_gaughan_dimensional_form():
 
 
 def test_munk_value():
-    """Munk Omega_b = 1/(3.3 (H0/L0)^{1/3}): at H0/L0 = 1/27 it is exactly 3/3.3 = 0.90909 (rel 1e-14)."""
+    """Munk Omega_b = 1/(3.3 (H0/L0)^{1/3}): at H0/L0 = 1/27 it is exactly 3/3.3 = 0.90909 (rel
+    1e-14)."""
     assert bf.munk_omega_b(1.0, 27.0) == pytest.approx(3.0 / 3.3, rel=1e-14)
 
 
 def test_goda_limits():
-    """Goda: deep water Hb -> A L0 = 0.17 L0; shallow flat bed gamma_b -> 0.17 * 1.5 pi = 0.801 (~McCowan 0.78).
+    """Goda: deep water Hb -> A L0 = 0.17 L0; shallow flat bed gamma_b -> 0.17 * 1.5 pi = 0.801
+    (~McCowan 0.78).
 
     Deep (hb = 10 L0): exp(-47) ~ 4e-21, relative 1e-12.  Shallow (hb/L0 = 1e-6, m = 0):
     1 - e^{-x} = x (1 - x/2), x ~ 5e-6, so relative 1e-5.  The Goda (2010) revision
@@ -113,7 +118,8 @@ def test_goda_limits():
 
 
 def test_battjes_classification_thresholds():
-    """Battjes (1974) classes: offshore 0.5 / 3.3, at breaking 0.4 / 2.0 (REFERENCE 3). Exact string checks."""
+    """Battjes (1974) classes: offshore 0.5 / 3.3, at breaking 0.4 / 2.0 (docs/references.md 3).
+    Exact string checks."""
     assert bf.classify_breaker(0.49) == "spilling"
     assert bf.classify_breaker(0.51) == "plunging"
     assert bf.classify_breaker(3.29) == "plunging"
@@ -129,7 +135,8 @@ def test_battjes_classification_thresholds():
 
 
 def test_galvin_threshold_mapping():
-    """Galvin's H0/(L0 m^2) = 1/xi0^2, so his thresholds 4.8 and 0.09 map to xi0 = 0.456 and 3.33 (REFERENCE 3).
+    """Galvin's H0/(L0 m^2) = 1/xi0^2, so his thresholds 4.8 and 0.09 map to xi0 = 0.456 and 3.33
+    (docs/references.md 3).
 
     Identity exact up to rounding (rel 1e-14); mapped values to the 3 printed decimals (5e-4, 5e-3).
     """

@@ -52,11 +52,11 @@ def test_malformed_case_file(tmp_path, capsys):
 
 def test_preflight_report(capsys, taichi_cpu):
     """The pre-flight report gives the wave numbers of linear theory for case 3 (k = 6.3657,
-    L = 0.9870 m at d = 0.4 m, T = 0.8 s, REFERENCE 1.1) and the predicted breaker type."""
-    from taichi_sph.config import load_case
-    from taichi_sph.preflight import print_report
+    L = 0.9870 m at d = 0.4 m, T = 0.8 s, docs/references.md 1.1) and the predicted breaker type."""
+    from taichi_sph.case.loading import load_case
+    from taichi_sph.run.preflight import print_preflight
 
-    info = print_report(load_case("case3"), measure=False)
+    info = print_preflight(load_case("case3"), measure=False)
     out = capsys.readouterr().out
     assert abs(info["k"] - 6.3657) < 1e-4 and "L = 0.9870 m" in out
     assert info["breaker_predicted"] == "spilling" and "spilling" in out
@@ -66,17 +66,17 @@ def test_interrupt_and_resume_is_bitwise(run_small, taichi_cpu, tmp_path):
     """A run stopped after 150 steps and resumed from its checkpoint ends with the same bits
     as the run that was never stopped (CPU backend, fixed thread count), and its gauge file
     has the same rows."""
-    from taichi_sph.config import load_case
-    from taichi_sph.runner import run_case
+    from taichi_sph.case.loading import load_case
+    from taichi_sph.run.loop import run_case
 
     overrides = ["numerics.dx=0.01", "geometry.water_depth=0.2", "geometry.height=0.35",
                  "geometry.length=2.5", "wave.H=0.05", "absorber.start=1.5",
                  "gauges.x=[0.5]", "case.t_end=0.12", "case.snapshot_every=0.04"]
     cfg = load_case("stokes", overrides)
-    whole = run_case(cfg, tmp_path / "whole", render=False, progress=False)
-    part = run_case(cfg, tmp_path / "part", render=False, progress=False, stop_after_steps=150)
+    whole = run_case(cfg, tmp_path / "whole", progress=False)
+    part = run_case(cfg, tmp_path / "part", progress=False, stop_after_steps=150)
     assert part["status"] == "interrupted" and part["steps"] == 150
-    resumed = run_case(cfg, tmp_path / "part", resume=True, render=False, progress=False)
+    resumed = run_case(cfg, tmp_path / "part", resume=True, progress=False)
     assert resumed["status"] == "completed" and resumed["steps"] == whole["steps"]
     a = load_snapshot(tmp_path / "whole" / whole["snapshots"][-1]["file"])
     b = load_snapshot(tmp_path / "part" / resumed["snapshots"][-1]["file"])
@@ -111,7 +111,7 @@ def test_sigterm_checkpoints_and_exits(tmp_path):
 
 def test_missing_gpu_is_a_clear_error():
     """--arch gpu on a machine without CUDA or Vulkan says so in one line, exit 2, instead of
-    the segfault that ti.gpu gives here (shared/TAICHI_NOTES.md). Skipped where a GPU exists."""
+    the segfault that ti.gpu gives here (docs/taichi.md). Skipped where a GPU exists."""
     env = dict(os.environ, TI_SKIP_VERSION_CHECK="ON")
     proc = subprocess.run([sys.executable, "-m", "taichi_sph.cli", "info", "dambreak",
                            "--arch", "gpu", "--no-measure"], env=env, capture_output=True,

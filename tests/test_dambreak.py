@@ -50,12 +50,12 @@ def test_front_speed_is_physical(run_small):
 def test_two_runs_give_identical_bits(run_small, taichi_cpu, tmp_path):
     """Same input, same output bits: the neighbour grid's stable counting sort and the
     order-independent reductions make every run on the same thread count identical."""
-    from taichi_sph.config import load_case
-    from taichi_sph.runner import run_case
+    from taichi_sph.case.loading import load_case
+    from taichi_sph.run.loop import run_case
 
     cfg = load_case("dambreak", ["numerics.dx=0.01", "case.t_end=0.05", "case.snapshot_every=0.05"])
-    a = run_case(cfg, tmp_path / "a", render=False, progress=False)
-    b = run_case(cfg, tmp_path / "b", render=False, progress=False)
+    a = run_case(cfg, tmp_path / "a", progress=False)
+    b = run_case(cfg, tmp_path / "b", progress=False)
     assert a["steps"] == b["steps"]
     for sa, sb in zip(a["snapshots"], b["snapshots"]):
         xa, xb = (load_snapshot(p / s["file"]) for p, s in ((tmp_path / "a", sa),

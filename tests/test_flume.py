@@ -2,9 +2,8 @@
 
 import numpy as np
 
-from taichi_sph.gauges import read_gauges
-from taichi_sph.rundir import load_snapshot
-from taichi_sph.wavemaker import PistonWavemaker
+from taichi_sph.rundir import load_snapshot, read_gauges
+from taichi_sph.waves.wavemaker import PistonWavemaker
 
 # A small flume that runs in about a minute: d = 0.2 m, H = 0.05 m (H/dx = 5), a gauge at
 # 2.5 d from the paddle, a damping zone from 1.5 m.

@@ -1,9 +1,11 @@
-"""Free-surface gauges (gauges.py): the kernel-weighted fluid fraction crossing 1/2."""
+"""Free-surface gauges (analysis/surface.py; gauges.csv in rundir.py): the kernel-weighted
+fluid fraction crossing 1/2."""
 
 import numpy as np
 
-from taichi_sph.gauges import GaugeWriter, free_surface, read_gauges
-from taichi_sph.geometry import lattice
+from taichi_sph.analysis.surface import free_surface
+from taichi_sph.case.geometry import lattice
+from taichi_sph.rundir import GaugeWriter, read_gauges
 
 DX = 0.01
 H = 1.3 * DX
@@ -48,9 +50,9 @@ def test_gauge_file_round_trip(tmp_path):
     """gauges.csv holds eta = surface - still water level per gauge, and reads back."""
     d = 0.3
     pos = lattice(0.0, 1.0, 0.0, d, DX)
-    w = GaugeWriter(tmp_path / "gauges.csv", ["g1", "g2"], [0.3, 0.6], d, DX, H)
-    w.sample(0.0, pos)
-    w.sample(0.01, pos)
+    w = GaugeWriter(tmp_path / "gauges.csv", ["g1", "g2"])
+    for t in (0.0, 0.01):
+        w.write(t, free_surface(pos, DX, [0.3, 0.6], h=H) - d)
     t, names, eta = read_gauges(tmp_path / "gauges.csv")
     assert names == ["g1", "g2"] and np.allclose(t, [0.0, 0.01])
     assert np.abs(eta).max() < DX / 4

@@ -1,13 +1,13 @@
-"""The cubic spline kernel (kernel.py) and its numpy twin (smoothing_kernel.py)."""
+"""The cubic spline kernel (sph/kernel.py) and its numpy twin (sph/kernel_numpy.py)."""
 
 import numpy as np
 import pytest
 
-from taichi_sph.smoothing_kernel import cubic_spline
+from taichi_sph.sph.kernel_numpy import cubic_spline
 
 
 def _taichi_kernel_values(ti, r_xy, h):
-    from taichi_sph.kernel import W, grad_W
+    from taichi_sph.sph.kernel import W_and_grad_W
 
     n = len(r_xy)
     r_f = ti.Vector.field(2, ti.f64, n)
@@ -19,9 +19,10 @@ def _taichi_kernel_values(ti, r_xy, h):
     def evaluate():
         for i in range(n):
             r = r_f[i].norm()
-            w_f[i] = W(r, h)
             if r > 0:
-                g_f[i] = grad_W(r_f[i], r, h)
+                w_f[i], g_f[i] = W_and_grad_W(r_f[i], r, h)
+            else:  # the solver never asks for r = 0; W(0) is the limit r -> 0
+                w_f[i], _ = W_and_grad_W(ti.Vector([1e-9 * h, 0.0]), 1e-9 * h, h)
 
     evaluate()
     return w_f.to_numpy(), g_f.to_numpy()

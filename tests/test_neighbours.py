@@ -7,8 +7,9 @@ import pytest
 @pytest.fixture(scope="module")
 def searched(taichi_cpu):
     ti = taichi_cpu
-    from taichi_sph.neighbours import NeighbourGrid
-    from taichi_sph.particles import INACTIVE, Particles
+    from taichi_sph.sph.kinds import Kind
+    from taichi_sph.sph.neighbours import NeighbourGrid
+    from taichi_sph.sph.particles import Particles
 
     rng = np.random.default_rng(1)
     h = 0.013
@@ -50,7 +51,8 @@ def searched(taichi_cpu):
     np.testing.assert_array_equal(listed.to_numpy(), index_sum.to_numpy())
     xs = ps.x.to_numpy()[:ps.n_real].astype(np.float64)
     kinds = ps.kind.to_numpy()[:ps.n_real]
-    return xs, kinds, h, n_fluid, count.to_numpy(), index_sum.to_numpy(), order1, grid, INACTIVE
+    return (xs, kinds, h, n_fluid, count.to_numpy(), index_sum.to_numpy(), order1, grid,
+            Kind.INACTIVE)
 
 
 def test_neighbour_sets_equal_brute_force(searched):

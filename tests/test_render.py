@@ -1,4 +1,4 @@
-"""Tests of the headless renderer (taichi_sph.render) on a tiny synthetic run directory.
+"""Tests of the headless renderer (taichi_sph.viz) on a tiny synthetic run directory.
 
 The run directory is written here by hand in the format of docs/run_directory.md (no solver
 involved): a flume with a moving paddle at x = 0, a bed and a right wall, a block of fluid on
@@ -15,8 +15,10 @@ import numpy as np
 import pytest
 from matplotlib import colormaps
 
-from taichi_sph import render
-from taichi_sph.geometry import lattice, sample_polyline as sample
+from taichi_sph.case.geometry import lattice
+from taichi_sph.case.geometry import sample_polyline as sample
+from taichi_sph.rundir import load_snapshot, load_summary
+from taichi_sph.viz import frames, style, surf_figures
 
 DX = 0.02
 H = 1.3 * DX
@@ -80,7 +82,7 @@ def make_run(run_dir: Path):
 def run(tmp_path_factory):
     run_dir = tmp_path_factory.mktemp("run")
     speeds = make_run(run_dir)
-    result = render.render_run(run_dir, width=480, fps=5)
+    result = frames.render_run(run_dir, width=480, fps=5)
     return run_dir, speeds, result
 
 
@@ -101,9 +103,9 @@ def test_explicit_height_is_rounded_to_even(tmp_path):
     """An odd requested height (301) comes out as the next even number, width exact."""
     with_tmp = tmp_path / "run"
     make_run(with_tmp)
-    summary = render.load_summary(with_tmp)
-    snap = render.load_snapshot(with_tmp / "snapshots" / "00001.npz")
-    info = render.render_frame(snap, summary, with_tmp / "one.png", vmax=1.0, width=400,
+    summary = load_summary(with_tmp)
+    snap = load_snapshot(with_tmp / "snapshots" / "00001.npz")
+    info = frames.render_frame(snap, summary, with_tmp / "one.png", vmax=1.0, width=400,
                                height=301, zoom=(1.0, 2.1, -0.1, 0.6))
     img = iio.imread(info["path"])
     assert img.shape[:2] == (302, 400)
@@ -119,7 +121,7 @@ def test_gif_has_one_frame_per_snapshot(run, tmp_path):
     assert gif.shape[1:3] == tuple(reversed(result["size"]))
     other = tmp_path / "thin"
     make_run(other)  # a fresh copy: rendering it must not overwrite the shared frames
-    thin = render.render_run(other, width=320, every=2)
+    thin = frames.render_run(other, width=320, every=2)
     assert len(thin["frames"]) == 2
     assert iio.imread(thin["gif"], index=None).shape[0] == 2
 
@@ -127,13 +129,13 @@ def test_gif_has_one_frame_per_snapshot(run, tmp_path):
 def test_nice_ceil():
     """The rounding-up used for the colour scale: next of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8
     times a power of ten; exact values stay; zero gives a small positive scale."""
-    assert render.nice_ceil(2.0) == 2.0
-    assert render.nice_ceil(0.9) == 1.0
-    assert render.nice_ceil(1.23) == 1.5
-    assert render.nice_ceil(0.071) == 0.08
-    assert render.nice_ceil(8.5) == 10.0
-    assert render.nice_ceil(0.3) == 0.3
-    assert 0 < render.nice_ceil(0.0) <= 1e-3
+    assert style.nice_ceil(2.0) == 2.0
+    assert style.nice_ceil(0.9) == 1.0
+    assert style.nice_ceil(1.23) == 1.5
+    assert style.nice_ceil(0.071) == 0.08
+    assert style.nice_ceil(8.5) == 10.0
+    assert style.nice_ceil(0.3) == 0.3
+    assert 0 < style.nice_ceil(0.0) <= 1e-3
 
 
 def test_vmax_is_rounded_995th_percentile_of_fluid_speed(run):
@@ -143,7 +145,7 @@ def test_vmax_is_rounded_995th_percentile_of_fluid_speed(run):
     _, speeds, result = run
     p = np.percentile(np.concatenate(speeds), 99.5)
     assert p == pytest.approx(U_BULK)
-    assert result["vmax"] == render.nice_ceil(p) == 1.0
+    assert result["vmax"] == style.nice_ceil(p) == 1.0
     assert p <= result["vmax"] <= 1.34 * p
 
 
@@ -162,7 +164,7 @@ def test_colour_scale_is_what_the_snapshots_hold(run):
     colormap's 256-entry table plus rounding; the pixel is in a marker's interior (markers
     are ~9 px wide here), so antialiasing does not enter."""
     _, _, result = run
-    cmap = colormaps[render.CMAP]
+    cmap = colormaps[style.CMAP]
     img = iio.imread(result["frames"][-1])[..., :3].astype(int)
     r, c = _pixel(result, *HOT_CENTRE)
     top = np.round(np.array(cmap(1.0)[:3]) * 255)
@@ -178,25 +180,25 @@ def test_time_stamp_is_snapshot_time(run):
     with three decimals; exact string comparison."""
     _, _, result = run
     assert result["times"] == TIMES
-    assert result["titles"] == [render.frame_title(t) for t in TIMES]
-    assert render.frame_title(0.25) == "t = 0.250 s"
+    assert result["titles"] == [style.frame_title(t) for t in TIMES]
+    assert style.frame_title(0.25) == "t = 0.250 s"
 
 
 def test_paddle_drawn_at_particle_position(run):
     """The moving wall's shift is the mean x of the kind-2 particles minus the polyline's x:
     here exactly the imposed displacement (1e-12: float round-off only)."""
     run_dir, _, _ = run
-    summary = render.load_summary(run_dir)
+    summary = load_summary(run_dir)
     for i, t in enumerate(TIMES):
-        snap = render.load_snapshot(run_dir / "snapshots" / f"{i:05d}.npz")
-        assert render.paddle_shift(snap, summary) == pytest.approx(paddle_x(t), abs=1e-12)
+        snap = load_snapshot(run_dir / "snapshots" / f"{i:05d}.npz")
+        assert style.paddle_shift(snap, summary) == pytest.approx(paddle_x(t), abs=1e-12)
 
 
 def test_plot_profiles_writes_png(run, tmp_path):
     """plot_profiles writes a non-empty PNG, picks the snapshots nearest the asked times,
     and (still water) eta = 0 within dx/4 in the middle of the flume."""
     run_dir, _, _ = run
-    out = render.plot_profiles(run_dir, [0.1, 0.6], tmp_path / "profiles.png")
+    out = surf_figures.plot_profiles(run_dir, [0.1, 0.6], tmp_path / "profiles.png")
     img = iio.imread(out["path"])
     assert img.ndim == 3 and img.shape[0] > 100 and img.shape[1] > 100
     assert img[..., :3].std() > 0
@@ -210,7 +212,7 @@ def test_plot_velocity_vectors_writes_png(run, tmp_path):
     """plot_velocity_vectors writes a non-empty PNG and marks the fastest particle: at
     t = 0.75 the fast patch (|u| = 3, exact) around HOT_CENTRE (within 1.5 dx)."""
     run_dir, _, _ = run
-    out = render.plot_velocity_vectors(run_dir, 0.7, tmp_path / "vectors.png",
+    out = surf_figures.plot_velocity_vectors(run_dir, 0.7, tmp_path / "vectors.png",
                                        zoom=(1.0, 2.0, -0.05, 0.5), stride=2)
     img = iio.imread(out["path"])
     assert img.ndim == 3 and img.shape[0] > 100 and img[..., :3].std() > 0
@@ -223,5 +225,5 @@ def test_plot_velocity_vectors_writes_png(run, tmp_path):
 def test_make_gif_from_paths(run, tmp_path):
     """make_gif on the PNG paths gives a GIF with one frame per path (exact count)."""
     _, _, result = run
-    gif = render.make_gif(result["frames"][:3], tmp_path / "a.gif", fps=4)
+    gif = frames.make_gif(result["frames"][:3], tmp_path / "a.gif", fps=4)
     assert iio.imread(gif, index=None).shape[0] == 3

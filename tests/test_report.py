@@ -6,8 +6,8 @@ from html.parser import HTMLParser
 
 import pytest
 
-from taichi_sph.report import software_versions, write_report
 from taichi_sph.rundir import RunDir
+from taichi_sph.viz.html_report import software_versions, write_report
 
 PNG = b"\x89PNG\r\n\x1a\n"  # the files are only linked, never read
 

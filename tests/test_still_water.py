@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from taichi_sph.gauges import free_surface
+from taichi_sph.analysis.surface import free_surface
 from taichi_sph.rundir import load_snapshot
 
 G, RHO0 = 9.81, 1000.0

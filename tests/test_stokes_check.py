@@ -13,11 +13,22 @@ import math
 import numpy as np
 import pytest
 
+from taichi_sph.analysis.stokes import (
+    analysis_window,
+    analyze_run,
+    fit_harmonics,
+    zero_upcrossing_waves,
+)
 from taichi_sph.rundir import RunDir, load_summary
-from taichi_sph.stokes_check import analysis_window, analyze_run, fit_harmonics, \
-    zero_upcrossing_waves
-from taichi_sph.wave_theory import angular_frequency, group_velocity, stokes2_amplitudes, \
-    stokes2_eta, wavelength, wavenumber
+from taichi_sph.viz.stokes_plot import plot_stokes
+from taichi_sph.waves.theory import (
+    angular_frequency,
+    group_velocity,
+    stokes2_amplitudes,
+    stokes2_eta,
+    wavelength,
+    wavenumber,
+)
 
 H, T, D = 0.08, 0.8, 0.4
 SIGMA = angular_frequency(T)
@@ -70,7 +81,7 @@ def make_run(path, gauge_x=(1.0, 2.0, 2.9), snapshot_times=(6.0, 9.6), noise=NOI
     t = np.round(np.arange(round(T_END / DT) + 1) * DT, 10)
     rng = np.random.default_rng(seed)
     cols = [synthetic_eta(g["x"], t) + noise * rng.standard_normal(len(t)) for g in gauges]
-    np.savetxt(rd.gauges, np.column_stack([t] + cols), fmt="%.6f", delimiter=",",
+    np.savetxt(rd.gauges_path, np.column_stack([t] + cols), fmt="%.6f", delimiter=",",
                header="t," + ",".join(g["name"] for g in gauges), comments="")
     return rd
 
@@ -211,16 +222,17 @@ def test_profile_falls_back_to_last_snapshot(tmp_path):
 def test_stokes_png_written(analysed):
     """stokes.png is written into the run directory: a non-empty PNG file."""
     path, _ = analysed
+    plot_stokes(path)
     data = (path / "stokes.png").read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 
 
 def test_profile_stops_at_absorber_and_beach(tmp_path):
     """The profile's comparison region ends where the waves stop being the flume's free
-    waves: at the damping zone's start (case.toml absorber.start, 2.0 m here) and at the
+    waves: at the damping zone's start (summary.json absorber.start, 2.0 m here) and at the
     beach toe (summary.json beach.toe, 1.8 m), whichever comes first."""
     rd = make_run(tmp_path, gauge_x=(1.0,), snapshot_times=(9.6,), noise=0.0)
-    (tmp_path / "case.toml").write_text("[absorber]\nstart = 2.0\nstrength = 5.0\n")
+    rd.update_summary(absorber={"start": 2.0, "end": 3.0})
     assert analyze_run(tmp_path)["profile"]["x_window"][1] == 2.0
     rd.update_summary(beach={"toe": 1.8, "slope": 0.1})
     assert analyze_run(tmp_path)["profile"]["x_window"][1] == 1.8

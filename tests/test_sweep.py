@@ -21,7 +21,7 @@ def test_grid_conditions():
     conds = conditions(["case3"], grid, "case1", ["numerics.dx=0.01"])
     assert [c["name"] for c in conds][:2] == ["case3", "case1_beach_slope0.1_H00.06"]
     assert len(conds) == 5 and all("numerics.dx=0.01" in c["overrides"] for c in conds)
-    from taichi_sph.config import CaseError
+    from taichi_sph.case.schema import CaseError
 
     with pytest.raises(CaseError):
         parse_grid(["wave.height=0.06"])

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from taichi_sph.rundir import RunDir, load_snapshot
-from taichi_sph.vtk_output import pvd_path, read_vtu, vtu_path, write_vtk
+from taichi_sph.viz.paraview import pvd_path, read_vtu, vtu_path, write_vtk
 
 TIMES = (0.0, 0.125)
 
@@ -38,7 +38,7 @@ def test_vtu_round_trip_is_exact(tmp_path, dtype):
     rd = make_run(tmp_path, dtype)
     paths = write_vtk(tmp_path)
     assert paths == [tmp_path / "vtk" / "00000.vtu", tmp_path / "vtk" / "00001.vtu"]
-    for entry, path in zip(rd.snapshot_list(), paths):
+    for entry, path in zip(rd.read_summary()["snapshots"], paths):
         snap = load_snapshot(tmp_path / entry["file"])
         back = read_vtu(path)
         for name in ("pos", "vel", "rho", "p", "kind"):
@@ -69,7 +69,7 @@ def test_pvd_lists_every_snapshot_with_its_time(tmp_path):
     root = ET.parse(pvd_path(tmp_path)).getroot()
     assert root.tag == "VTKFile" and root.get("type") == "Collection"
     datasets = root.find("Collection").findall("DataSet")
-    entries = rd.snapshot_list()
+    entries = rd.read_summary()["snapshots"]
     assert [float(d.get("timestep")) for d in datasets] == [e["t"] for e in entries]
     assert [d.get("file") for d in datasets] == ["00000.vtu", "00001.vtu"]
     for d in datasets:

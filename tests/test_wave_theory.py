@@ -1,4 +1,4 @@
-"""Tests for taichi_sph.wave_theory against /work/shared/REFERENCE.md sections 1.1-1.5.
+"""Tests for taichi_sph.wave_theory against docs/references.md sections 1.1-1.5.
 
 Table tolerances are half a unit in the last digit the table prints: the table was
 rounded from a script, so a correct computation must round to the same digits.
@@ -9,11 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from taichi_sph import wave_theory as wt
+from taichi_sph.waves import theory as wt
 
 T_PAPER = 0.8  # s, the paper's period (Table 1)
 
-# REFERENCE 1.1 table: d, k, L, kd, H/S, k1*d, exp(-2 k1 d), exp(-3 k1 d)
+# docs/references.md 1.1 table: d, k, L, kd, H/S, k1*d, exp(-2 k1 d), exp(-3 k1 d)
 TABLE_1_1 = [
     (0.30, 6.5413, 0.9605, 1.962, 1.6645, 2.494, 6.8e-3, 5.6e-4),
     (0.35, 6.4292, 0.9773, 2.250, 1.7783, 2.399, 8.2e-3, 7.5e-4),
@@ -21,7 +21,7 @@ TABLE_1_1 = [
     (0.50, 6.3109, 0.9956, 3.155, 1.9481, 2.176, 1.3e-2, 1.5e-3),
 ]
 
-# REFERENCE 1.4 table: d, H, Stokes a2/(H/2), Ursell
+# docs/references.md 1.4 table: d, H, Stokes a2/(H/2), Ursell
 TABLE_1_4_STOKES = [
     (0.3, 0.06, 0.115, 2.05),
     (0.3, 0.10, 0.191, 3.42),
@@ -39,7 +39,7 @@ def _half_unit_two_sig(value):
 def test_dispersion_table_1_1(d, k, L, kd, HS, k1d, e2, e3):
     """k, L, kd, Biesel H/S and first evanescent k1*d (with its decay at 2d, 3d) for T = 0.8 s.
 
-    Checks REFERENCE 1.1's table.  Tolerance: half a unit in the last printed digit
+    Checks docs/references.md 1.1's table.  Tolerance: half a unit in the last printed digit
     (5e-5 for 4 decimals, 5e-4 for 3 decimals, half a unit of the 2nd significant
     digit for the exponentials), since the table is a rounded print of the same
     quantities.
@@ -56,9 +56,10 @@ def test_dispersion_table_1_1(d, k, L, kd, HS, k1d, e2, e3):
 
 
 def test_deep_water_wavelength_paper_value():
-    """L0 = g T^2 / (2 pi) = 0.9992 m for T = 0.8 s (REFERENCE conventions; paper's "1.0 m").
+    """L0 = g T^2 / (2 pi) = 0.9992 m for T = 0.8 s (docs/references.md conventions; paper's "1.0
+    m").
 
-    Tolerance 5e-5 m: half a unit of the 4th decimal printed in REFERENCE.md.
+    Tolerance 5e-5 m: half a unit of the 4th decimal printed in docs/references.md.
     """
     assert wt.deep_water_wavelength(T_PAPER) == pytest.approx(0.9992, abs=5e-5)
 
@@ -80,7 +81,7 @@ def test_dispersion_residual_machine_precision(T, d):
 def test_hunt_start_value_accuracy():
     """Hunt's (1979) Pade approximation of k is within 1e-4 (relative) of the exact root.
 
-    REFERENCE 1.1 reports a relative k error of at most 8e-5 for T = 0.8 s and
+    docs/references.md 1.1 reports a relative k error of at most 8e-5 for T = 0.8 s and
     d = 0.2-0.6 m and "about 1e-4 or better" in general; tolerance 1e-4 over that
     d range and a wide range of D = sigma^2 d / g (1e-4 ... 100).
     """
@@ -123,7 +124,7 @@ def test_deep_and_shallow_limits_of_dispersion():
 
 
 def test_biesel_limits():
-    """Biesel H/S -> 2 in deep water and -> kd in shallow water (REFERENCE 1.3).
+    """Biesel H/S -> 2 in deep water and -> kd in shallow water (docs/references.md 1.3).
 
     Deep: kd = 50, H/S = 2 tanh kd / (1 + 2kd/sinh 2kd) differs from 2 by ~1e-42:
     tolerance 1e-12; also no overflow at kd = 1e4.  Shallow: H/S = kd (1 - (kd)^2/6 + ...)
@@ -143,7 +144,8 @@ def test_biesel_limits():
 
 
 def test_hughes_m1_equals_biesel():
-    """Hughes' m1 = 4 sinh^2 kd / (sinh 2kd + 2kd) equals Biesel's H/S (REFERENCE 1.3 identity).
+    """Hughes' m1 = 4 sinh^2 kd / (sinh 2kd + 2kd) equals Biesel's H/S (docs/references.md 1.3
+    identity).
 
     Algebraic identity 4 sinh^2 x = 2 (cosh 2x - 1), so only rounding differs:
     relative tolerance 1e-13.
@@ -157,9 +159,9 @@ def test_hughes_m1_equals_biesel():
 def test_stokes2_ratio_and_ursell_table_1_4(d, H, ratio, ursell):
     """Stokes 2nd-harmonic ratio a2/(H/2) and Ursell number H L^2/d^3 for the paper's heights.
 
-    REFERENCE 1.4 table (T = 0.8 s).  Tolerance half a unit in the last printed digit:
+    docs/references.md 1.4 table (T = 0.8 s).  Tolerance half a unit in the last printed digit:
     5e-4 for the ratio and 5e-3 for the Ursell number.  Also a2 < a1/4, the condition
-    for no secondary trough bump (REFERENCE 1.2).
+    for no secondary trough bump (docs/references.md 1.2).
     """
     a1, a2 = wt.stokes2_amplitudes(H, T_PAPER, d)
     assert a1 == 0.5 * H
@@ -170,9 +172,10 @@ def test_stokes2_ratio_and_ursell_table_1_4(d, H, ratio, ursell):
 
 @pytest.mark.parametrize("d,H", [(0.3, 0.06), (0.4, 0.08), (0.5, 0.1), (2.0, 0.5)])
 def test_stokes2_matches_basilisk_form(d, H):
-    """eta matches basilisk's stokes.h form: a cos(theta) + (1/4) alpha (3 alpha^2 - 1) a^2 k cos(2 theta).
+    """eta matches basilisk's stokes.h form: a cos(theta) + (1/4) alpha (3 alpha^2 - 1) a^2 k cos(2
+    theta).
 
-    alpha = coth kd, a = H/2 (REFERENCE 1.2; the two are algebraically identical since
+    alpha = coth kd, a = H/2 (docs/references.md 1.2; the two are algebraically identical since
     cosh x (2 + cosh 2x) = sinh^3 x coth x (3 coth^2 x - 1)).  Compared on a grid of x, t
     with absolute tolerance 1e-14 * H (rounding only).
     """
@@ -183,14 +186,16 @@ def test_stokes2_matches_basilisk_form(d, H):
     x = np.linspace(0.0, 3.0, 31)[:, None]
     t = np.linspace(0.0, 2.0, 17)[None, :]
     theta = k * x - sigma * t
-    eta_basilisk = a * np.cos(theta) + 0.25 * alpha * (3 * alpha ** 2 - 1) * a ** 2 * k * np.cos(2 * theta)
+    eta_basilisk = (a * np.cos(theta)
+                    + 0.25 * alpha * (3 * alpha ** 2 - 1) * a ** 2 * k * np.cos(2 * theta))
     eta = wt.stokes2_eta(x, t, H, T_PAPER, d)
     assert eta.shape == (31, 17)
     np.testing.assert_allclose(eta, eta_basilisk, rtol=0, atol=1e-14 * H)
 
 
 def test_stokes2_crest_trough_and_mean():
-    """2nd-order Stokes: crest a1 + a2, trough -(a1 - a2), crest-to-trough height exactly H, zero mean.
+    """2nd-order Stokes: crest a1 + a2, trough -(a1 - a2), crest-to-trough height exactly H, zero
+    mean.
 
     The second harmonic raises crests and flattens troughs but leaves H and the mean
     water level unchanged.  Tolerances: 1e-15 m rounding for the extrema; the mean
@@ -209,7 +214,8 @@ def test_stokes2_crest_trough_and_mean():
 
 
 def test_shoaling_coefficient():
-    """Linear shoaling Ks = sqrt(c0/(2 cg)) (REFERENCE 1.4): identity, deep limit, textbook minimum.
+    """Linear shoaling Ks = sqrt(c0/(2 cg)) (docs/references.md 1.4): identity, deep limit, textbook
+    minimum.
 
     * Ks^2 = 1 / (tanh kd (1 + 2kd / sinh 2kd)) (same formula after c = c0 tanh kd):
       relative 1e-13 (rounding).
@@ -247,7 +253,8 @@ def test_miche_breaking_limit():
 
 
 def test_evanescent_mode_root():
-    """First evanescent mode satisfies sigma^2 = -g k1 tan(k1 d) with k1 d in (pi/2, pi) (REFERENCE 1.5).
+    """First evanescent mode satisfies sigma^2 = -g k1 tan(k1 d) with k1 d in (pi/2, pi)
+    (docs/references.md 1.5).
 
     Relative residual < 1e-12: bisection runs to adjacent doubles; near k1 d ~ 2.3 the
     condition number of y tan y is modest (~10), so a few ulps times that remain.

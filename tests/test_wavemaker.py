@@ -1,12 +1,12 @@
-"""Tests for taichi_sph.wavemaker (paper eq. 10, Hughes 1993 piston; REFERENCE.md 1.3-1.4)."""
+"""Tests for taichi_sph.wavemaker (paper eq. 10, Hughes 1993 piston; docs/references.md 1.3-1.4)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from taichi_sph import wave_theory as wt
-from taichi_sph.wavemaker import (
+from taichi_sph.waves import theory as wt
+from taichi_sph.waves.wavemaker import (
     PistonWavemaker,
     first_order_amplitude,
     ramp,
@@ -16,7 +16,7 @@ from taichi_sph.wavemaker import (
 T_PAPER = 0.8  # s
 EPS = np.finfo(float).eps
 
-# REFERENCE 1.4 table: d [m], H [m], m1, 1st-order amplitude [cm], 2nd-order amplitude [cm]
+# docs/references.md 1.4 table: d [m], H [m], m1, 1st-order amplitude [cm], 2nd-order amplitude [cm]
 TABLE_1_4 = [
     (0.3, 0.06, 1.6645, 1.802, -0.035),
     (0.3, 0.10, 1.6645, 3.004, -0.098),
@@ -29,9 +29,9 @@ TABLE_1_4 = [
 def test_amplitudes_table_1_4(d, H, m1, amp1_cm, amp2_cm):
     """m1 and the 1st/2nd-order paddle amplitudes of eq. 10 for the paper's cases (T = 0.8 s).
 
-    REFERENCE 1.4 table.  Tolerance half a unit in the last printed digit: 5e-5 for m1,
+    docs/references.md 1.4 table.  Tolerance half a unit in the last printed digit: 5e-5 for m1,
     5e-6 m (0.0005 cm) for the amplitudes.  The 2nd-order term is negative (anti-phase)
-    at these kd ~ 2-3, as REFERENCE 1.4 notes.
+    at these kd ~ 2-3, as docs/references.md 1.4 notes.
     """
     wm = PistonWavemaker(H, T_PAPER, d)
     assert wm.m1 == pytest.approx(m1, abs=5e-5)
@@ -44,11 +44,12 @@ def test_amplitudes_table_1_4(d, H, m1, amp1_cm, amp2_cm):
 
 @pytest.mark.parametrize("kd", [0.02, 0.05])
 def test_second_order_shallow_water_limit(kd):
-    """As kd -> 0 the 2nd-harmonic paddle amplitude tends to 3 H^2 / (32 k^3 d^4) (REFERENCE 1.4 check 1).
+    """As kd -> 0 the 2nd-harmonic paddle amplitude tends to 3 H^2 / (32 k^3 d^4)
+    (docs/references.md 1.4 check 1).
 
     That is the long-wave piston stroke that generates the Stokes bound harmonic.
     Series expansion of eq. 10's bracket gives ratio = 1 - (2/3)(kd)^2 + O((kd)^4);
-    REFERENCE prints 0.9997 (kd = 0.02) and 0.998 (kd = 0.05).  Tolerances: |ratio - 1|
+    docs/references.md prints 0.9997 (kd = 0.02) and 0.998 (kd = 0.05).  Tolerances: |ratio - 1|
     below (kd)^2 (bounds the leading correction), ratio within (kd)^4 of the two-term
     series, and matching the printed value to half a unit of its last digit.
     """
@@ -62,11 +63,13 @@ def test_second_order_shallow_water_limit(kd):
 
 
 def test_second_order_deep_water_limit_and_sign_change():
-    """Bracket of eq. 10 changes sign at kd = 1.157 (REFERENCE 1.4); deep water amplitude -> -H^2/(32 d).
+    """Bracket of eq. 10 changes sign at kd = 1.157 (docs/references.md 1.4); deep water amplitude
+    -> -H^2/(32 d).
 
     Sign check at kd = 1.15 / 1.165 (straddling the printed 1.157, printed to 3 decimals).
     Deep water (kd = 40): 3 cosh/sinh^3 ~ e^-80 and m1 = 2 to 1e-30, so the amplitude is
-    H^2/(32 d) (0 - 2/2) = -H^2/(32 d); tolerance 1e-12 relative.  NOTE: REFERENCE 1.4 states
+    H^2/(32 d) (0 - 2/2) = -H^2/(32 d); tolerance 1e-12 relative.  NOTE: docs/references.md 1.4
+    states
     "-H^2/(16 d)", which would need m1 -> 1 (the wrong pysurf deep limit quoted in 1.3);
     with the correct Biesel limit m1 -> 2 the value is -H^2/(32 d).
     """
@@ -120,7 +123,8 @@ def test_velocity_acceleration_match_finite_differences(ramp_periods):
 
 
 def test_ramp_starts_at_rest_and_is_c1():
-    """The paddle starts at rest: X(0) = U(0) = 0 (and stays at X = 0 for t < 0); X, U continuous at t_ramp.
+    """The paddle starts at rest: X(0) = U(0) = 0 (and stays at X = 0 for t < 0); X, U continuous at
+    t_ramp.
 
     X(0) = 0 and U(0) = 0 hold exactly (r(0) = r'(0) = 0); A(0) = r''(0) X0(0) = 0 too
     since X0(0) = sin 0 = 0.  Continuity at t_ramp is checked over +-1e-9 s: X and U may
@@ -162,7 +166,8 @@ def test_steady_motion_is_eq10():
 
 
 def test_order1_stroke_is_biesel():
-    """order=1 drops the 2nd harmonic; its stroke is the Biesel stroke S = H / m1 (REFERENCE 1.3).
+    """order=1 drops the 2nd harmonic; its stroke is the Biesel stroke S = H / m1
+    (docs/references.md 1.3).
 
     The stroke is measured from 20000 samples per period; the sampled maximum of a sine
     is low by at most 1 - cos(pi/N) ~ 1.2e-8 relative, tolerance 1e-7 relative.
@@ -199,7 +204,8 @@ def test_order2_stroke_matches_refined_extremum():
 
 
 def test_vectorised_and_scalar_outputs():
-    """position/velocity/acceleration accept scalars (return float) and arrays (same shape); exact check."""
+    """position/velocity/acceleration accept scalars (return float) and arrays (same shape); exact
+    check."""
     wm = PistonWavemaker(0.06, T_PAPER, 0.3)
     assert isinstance(wm.position(1.0), float)
     assert isinstance(wm.velocity(1.0), float)
@@ -212,7 +218,8 @@ def test_vectorised_and_scalar_outputs():
 
 
 def test_invalid_arguments():
-    """Non-physical inputs (H, T, d <= 0), an unknown order or a negative ramp raise ValueError (exact)."""
+    """Non-physical inputs (H, T, d <= 0), an unknown order or a negative ramp raise ValueError
+    (exact)."""
     for args in ((0.0, 0.8, 0.3), (0.1, -0.8, 0.3), (0.1, 0.8, 0.0)):
         with pytest.raises(ValueError):
             PistonWavemaker(*args)

@@ -1,0 +1,1 @@
+"""The built-in cases, one TOML file each; installed with the package as taichi_sph.cases."""

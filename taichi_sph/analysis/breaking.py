@@ -1,0 +1,307 @@
+"""Where, when and how the waves break: break point, breaker indices and breaker type.
+
+Plain numpy, no Taichi. The only input is a run directory (docs/run_directory.md):
+``summary.json`` (``dx``, ``h``, ``still_water_level``, ``beach`` = {toe, slope}, ``walls``,
+``wave`` = {H, H0, T, d, L, ramp_periods, stroke, ...}, ``snapshots``) and the snapshots'
+particle positions. The result goes into ``summary["breaker"]``.
+
+Quantities (the paper's Figs. 9-10; docs/references.md 2)
+---------------------------------------------------------------------
+* eta(x, t) and h(x) as ``surf_profiles`` gives them.
+* breaker depth index gamma_b = H_b / h_b, breaker height index Omega_b = H_b / H0
+  (H0 = wave.H0 if set, else wave.H; in a 2D flume H0' = H0), L0 = g T^2 / 2 pi.
+* surf similarity xi0 = m / sqrt(H0/L0) and the predicted type from Battjes (1974)
+  (docs/references.md 3): spilling xi0 < 0.5 < plunging < 3.3 < surging/collapsing.
+* comparison values: Weggel (1972) gamma_b(H_b, T, m) (docs/references.md 2.1), Munk (1949)
+  Omega_b(H0, L0) (docs/references.md 2.2), Komar & Gaughan (1972) Omega_b (docs/references.md 2.3),
+  all from
+  :mod:`taichi_sph.waves.breaker_formulas`.
+
+Two break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the paper cites it)
+-------------------------------------------------------------------------------------
+``incipient``: the point of incipient breaking, where the crest's front face first becomes
+    multi-valued (overturns). The first snapshot of the developed wave train (below) in which
+    :func:`detect_overturning` finds a wet tongue over an air gap on the shoreward face of a
+    crest: x_b is the crest (max eta) within half a local wavelength seaward of the jet tip,
+    t_b the snapshot time, H_b = crest eta - the lowest eta within one local wavelength
+    seaward of the crest (the height of that wave, read from that one profile), h_b = h(x_b).
+    An overhang on a wave with H/h < 0.5 (``MIN_GAMMA``) is surface noise, not breaking, and
+    is skipped (case 2 at dx = 0.01 m had one at h = 0.29 m).
+    If no snapshot overturns (a spilling breaker), the first snapshot whose front face is
+    steeper than ``steep_face_deg`` (60 deg, over a 2 dx baseline) is used instead; the entry's
+    ``criterion`` says which ("overturning" or "steep_face").
+``max_height``: the point of maximum wave height. H(x) = max_t eta - min_t eta over the
+    developed waves at x (below); x_b = argmax H over the beach (x >= toe: seaward of it the
+    waves do not shoal, and numerical damping would put the maximum at the window's seaward
+    edge, as it did in case 2 at alpha = 0.01) with h(x) >= ``min_depth`` (2 dx: a
+    shallower column holds fewer than two particle layers and its "height" is swash);
+    H_b = H(x_b), h_b = h(x_b), t_b = time of the highest crest at x_b. Counted as a break
+    point only if H drops shoreward of x_b to (1 - ``height_drop``) H_b = 0.8 H_b or less,
+    H_b >= max(2 dx, 0.1 H0) and H_b / h_b >= 0.5 (``MIN_GAMMA``: a wave that only decays up
+    the slope from the toe has its maximum there, in water far too deep to break: McCowan's
+    limit is 0.78); otherwise its values are null.
+
+The figures (:mod:`taichi_sph.viz.breaker_plots`) use ``incipient`` (``figures_use``): it is the
+Smith & Kraus break point the paper compares with Weggel and Munk; ``max_height`` is shown
+beside it with another marker.
+
+An overturn counts for ``incipient`` only if a crest above still water lies within half a
+local wavelength seaward of it; the first one in the developed train is taken (the ramp's
+first, smaller waves break further shoreward), or the first of all if none is in it.
+
+Observed breaker type
+---------------------
+* ``plunging``: a jet whose overhang is at least ``jet_min_extent`` = max(H_b/4, 2 dx) long
+  (x extent of its air gap) and an air pocket of that size closed off from the atmosphere
+  (the jet tip has reached the water ahead of the crest), in the developed train. A jet that
+  long that is never seen to touch down (run or snapshots ended) is still ``plunging``, with
+  ``evidence.touchdown`` false.
+* ``spilling``: breaking without such a jet: an overturn shorter than jet_min_extent, or a
+  front face steeper than steep_face_deg, or the max-height break point.
+* ``none``: none of these; all break-point values are null.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from ..rundir import RunDir, json_safe, load_summary
+from ..waves.breaker_formulas import (
+    classify_breaker,
+    iribarren,
+    komar_gaughan_omega_b,
+    munk_omega_b,
+    weggel_gamma_b,
+)
+from ..waves.theory import deep_water_wavelength, wavelength
+from .surf_profiles import developed_start, surface_profiles
+
+MIN_GAMMA = 0.5  #: a wave with H/h below this does not break (McCowan's limit is 0.78)
+DEFINITIONS = ("incipient", "max_height")
+FIGURES_USE = "incipient"
+
+_DEF_KEYS = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel", "omega_b_munk",
+             "omega_b_komar_gaughan", "xi_b", "type_predicted_b")
+
+
+def _finite(v):
+    return v is not None and np.isfinite(v)
+
+
+def _null_definition():
+    return {k: None for k in _DEF_KEYS}
+
+
+def _definition(x_b, t_b, H_b, h_b, H0, L0, T, m):
+    if not (_finite(x_b) and _finite(H_b) and _finite(h_b)):
+        return _null_definition()
+    out = {"x_b": x_b, "t_b": t_b, "H_b": H_b, "h_b": h_b,
+           "gamma_b": H_b / h_b if h_b > 0 else None,
+           "omega_b": H_b / H0 if _finite(H0) and H0 > 0 else None,
+           "gamma_b_weggel": weggel_gamma_b(H_b, T, m) if _finite(m) and _finite(T) else None,
+           "omega_b_munk": munk_omega_b(H0, L0) if _finite(H0) and _finite(L0) else None,
+           "omega_b_komar_gaughan": (komar_gaughan_omega_b(H0, L0)
+                                     if _finite(H0) and _finite(L0) else None),
+           "xi_b": iribarren(m, H_b, L0) if _finite(m) and _finite(L0) and H_b > 0 else None}
+    out["type_predicted_b"] = (classify_breaker(out["xi_b"], at="breaking")
+                               if out["xi_b"] is not None else None)
+    return out
+
+
+
+def _local_wavelength(T, depth_here, dx):
+    return wavelength(T, max(float(depth_here), dx))
+
+
+def _crest_and_trough(xs, eta_row, x_from, x_to, T, depth, dx):
+    """Crest (max eta) in [x_from, x_to] and the trough within one local L seaward of it."""
+    sel = np.flatnonzero((xs >= x_from - 1e-12) & (xs <= x_to + 1e-12) & np.isfinite(eta_row))
+    if len(sel) == 0:
+        return None
+    ic = sel[np.argmax(eta_row[sel])]
+    Lc = _local_wavelength(T, depth[ic], dx)
+    tr = np.flatnonzero((xs >= xs[ic] - Lc) & (xs <= xs[ic]) & np.isfinite(eta_row))
+    it = tr[np.argmin(eta_row[tr])]
+    return ic, it
+
+
+
+def _max_height(xs, ts, eta, depth, t_dev, t_end, wet_x, toe, T, dx, H0, height_drop):
+    """The max-height break point: (ib, it, H_b, drop_ok) or None (module docstring)."""
+    in_win = (ts[:, None] >= t_dev[None, :] - 1e-9) & (ts[:, None] <= t_end + 1e-9)
+    enough = (t_end - t_dev) >= T - 1e-9
+    e_win = np.where(in_win, eta, np.nan)
+    with np.errstate(invalid="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN columns
+        Hx = np.nanmax(e_win, axis=0) - np.nanmin(e_win, axis=0)
+    on_beach = xs >= toe if toe is not None else np.ones(len(xs), bool)
+    Hx = np.where(enough & wet_x & on_beach & (np.sum(np.isfinite(e_win), axis=0) >= 2), Hx,
+                  np.nan)
+    if not np.any(np.isfinite(Hx)):
+        return None
+    ib = int(np.nanargmax(Hx))
+    H_b = float(Hx[ib])
+    shoreward = Hx[ib + 1:]
+    shoreward = shoreward[np.isfinite(shoreward)]
+    drop_ok = bool(len(shoreward) and shoreward.min() <= (1 - height_drop) * H_b
+                   and H_b >= max(2 * dx, 0.1 * (H0 or 0.0))
+                   and H_b >= MIN_GAMMA * depth[ib])
+    return ib, int(np.nanargmax(e_win[:, ib])), H_b, drop_ok
+
+
+def _overturn_events(prof, t_dev, t_end, T, dx):
+    """Overturns under a crest of a breaking-sized wave: [(t index, region, crest index,
+    trough index, in the developed train)]."""
+    xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
+    events = []
+    for n, ov in enumerate(prof["overturn"]):
+        for r in ov["regions"] if ov is not None else ():
+            ix = int(np.clip(np.searchsorted(xs, r["x_min"]), 0, len(xs) - 1))
+            Lc = _local_wavelength(T, depth[ix], dx)
+            ct = _crest_and_trough(xs, eta[n], r["x_min"] - 0.5 * Lc, r["jet_tip_x"], T, depth,
+                                   dx)
+            if ct is None or not eta[n][ct[0]] > 0:
+                continue
+            ic, it = ct
+            if eta[n][ic] - eta[n][it] < MIN_GAMMA * depth[ic]:
+                continue  # an overhang of surface noise in water too deep to break
+            developed = ts[n] >= t_dev[ic] - 1e-9 and ts[n] <= t_end + 1e-9
+            events.append((n, r, ic, it, developed))
+    return events
+
+
+def _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg):
+    """The first snapshot of the developed train with a front face steeper than
+    steep_face_deg under a crest: (t index, face index, crest index, trough index) or None."""
+    xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
+    tan_face = math.tan(math.radians(steep_face_deg))
+    for n in range(len(ts)):
+        row = eta[n]
+        slope = (row[:-2] - row[2:]) / (2 * dx)
+        ok = (np.isfinite(slope) & (slope >= tan_face) & wet_x[:-2]
+              & (np.fmax(row[:-2], row[1:-1]) > 0) & (ts[n] >= t_dev[:-2] - 1e-9))
+        if np.any(ok):
+            i = int(np.flatnonzero(ok)[0])
+            Lc = _local_wavelength(T, depth[i], dx)
+            ct = _crest_and_trough(xs, row, xs[i] - 0.5 * Lc, xs[i] + 2 * dx, T, depth, dx)
+            if ct is not None and row[ct[0]] > 0:
+                return n, i, ct[0], ct[1]
+    return None
+
+
+def _constants(summary):
+    """(T, H0, L0, m, xi0) of a run: period, deep-water height, L0, beach slope, xi0."""
+    wave = summary.get("wave") or {}
+    beach = summary.get("beach") or None
+    T = float(wave["T"]) if wave.get("T") else None
+    H0 = wave.get("H0") or wave.get("H")
+    H0 = float(H0) if H0 else None
+    L0 = deep_water_wavelength(T) if T else None
+    m = float(beach["slope"]) if beach else None
+    xi0 = iribarren(m, H0, L0) if (m and H0 and L0) else None
+    return T, H0, L0, m, xi0
+
+
+def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_deg=60.0,
+                     height_drop=0.2, min_depth=None, t_window=None, write=True):
+    """Break point, breaker indices and breaker type of a run; writes summary["breaker"].
+
+    See the module docstring for the definitions and thresholds. Keyword overrides: gap_min
+    (dx), jet_min_extent (max(H_b/4, 2 dx)), steep_face_deg (60), height_drop (0.2),
+    min_depth (2 dx), t_window ((t0, t1) instead of the developed-train window).
+    Returns the dict written (JSON-safe; null where a value does not exist).
+    """
+    run_dir = Path(run_dir)
+    summary = load_summary(run_dir)
+    dx = float(summary["dx"])
+    gap_min = dx if gap_min is None else float(gap_min)
+    min_depth = 2 * dx if min_depth is None else float(min_depth)
+    T, H0, L0, m, xi0 = _constants(summary)
+    result = {"incipient": _null_definition(), "max_height": _null_definition(),
+              "xi0": xi0, "type_predicted": classify_breaker(xi0) if xi0 is not None else None,
+              "type_observed": "none", "figures_use": FIGURES_USE,
+              "H0": H0, "T": T, "L0": L0, "slope": m,
+              "H0_over_L0": H0 / L0 if (H0 and L0) else None,
+              "omega_b_munk": munk_omega_b(H0, L0) if (H0 and L0) else None,
+              "omega_b_komar_gaughan": komar_gaughan_omega_b(H0, L0) if (H0 and L0) else None,
+              "thresholds": {"grid_spacing": 0.5 * dx, "gap_min": gap_min,
+                             "steep_face_deg": steep_face_deg, "height_drop": height_drop,
+                             "min_depth": min_depth, "jet_min_extent": jet_min_extent},
+              "evidence": {}}
+    ev = result["evidence"]
+    if summary.get("still_water_level") is None or T is None or not RunDir(
+            run_dir).snapshot_entries(summary):
+        ev["note"] = "no still-water level, wave period or snapshots"
+        return _finish(run_dir, result, write)
+
+    prof = surface_profiles(run_dir, summary, gap_min=gap_min)
+    xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
+    if t_window is not None:
+        t_dev = np.full(len(xs), float(t_window[0]))
+        t_end = float(t_window[1])
+    else:
+        t_dev = developed_start(xs, depth, summary["wave"], floor=dx)
+        t_end = float(ts[-1])
+    wet_x = depth >= min_depth
+    ev["window"] = {"x_from": float(xs[0]), "x_to": float(xs[-1]),
+                    "t_developed_at_x_from": float(t_dev[0]),
+                    "t_developed_at_x_to": float(t_dev[-1]), "t_end": t_end}
+
+    mh, drop_ok = _null_definition(), False
+    peak = _max_height(xs, ts, eta, depth, t_dev, t_end, wet_x, prof.get("toe"), T, dx, H0,
+                       height_drop)
+    if peak is not None:
+        ib, it, H_b, drop_ok = peak
+        ev["H_max"] = {"x": float(xs[ib]), "H": H_b, "height_drop": drop_ok}
+        if drop_ok:
+            mh = _definition(float(xs[ib]), float(ts[it]), H_b, float(depth[ib]), H0, L0, T, m)
+
+    events = _overturn_events(prof, t_dev, t_end, T, dx)
+    dev_events = [e for e in events if e[4]] or events
+    steep = _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg)
+    inc = _null_definition()
+    if dev_events:
+        n, r, ic, it, developed = min(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
+        inc = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
+                          float(depth[ic]), H0, L0, T, m)
+        inc.update(criterion="overturning", developed=bool(developed),
+                   jet_tip_x=r["jet_tip_x"], jet_extent=r["extent"], gap=r["gap"])
+    elif steep is not None:
+        n, i, ic, it = steep
+        inc = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
+                          float(depth[ic]), H0, L0, T, m)
+        inc.update(criterion="steep_face", developed=True, face_x=float(xs[i]))
+
+    # observed type
+    H_ref = next((d["H_b"] for d in (inc, mh) if d.get("H_b")), H0 or 4 * dx)
+    jet_min = max(H_ref / 4, 2 * dx) if jet_min_extent is None else float(jet_min_extent)
+    result["thresholds"]["jet_min_extent"] = jet_min
+    big = [e for e in dev_events if e[1]["extent"] >= jet_min]
+    closed = [e for e in big if e[1]["closed"]]
+    ev.update(overturn_events=len(events), developed_overturn_events=sum(e[4] for e in events),
+              jet_extent_max=max((e[1]["extent"] for e in dev_events), default=None),
+              jet=bool(big), touchdown=bool(closed),
+              t_touchdown=float(ts[closed[0][0]]) if closed else None,
+              x_touchdown=closed[0][1]["jet_tip_x"] if closed else None,
+              steep_face=({"t": float(ts[steep[0]]), "x": float(xs[steep[1]])}
+                          if steep is not None else None))
+    if big:
+        result["type_observed"] = "plunging"
+    elif dev_events or steep is not None or drop_ok:
+        result["type_observed"] = "spilling"
+    else:
+        result["type_observed"] = "none"
+        inc, mh = _null_definition(), _null_definition()
+    result["incipient"], result["max_height"] = inc, mh
+    return _finish(run_dir, result, write)
+
+
+def _finish(run_dir, result, write):
+    result = json_safe(result)
+    if write:
+        RunDir(run_dir).update_summary(breaker=result)
+    return result

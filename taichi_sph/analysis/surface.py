@@ -1,0 +1,82 @@
+"""Where the water is: the kernel fluid fraction of the particles, and the free-surface
+elevation it gives, robust to spray (plain numpy and scipy).
+
+At a horizontal position x the surface is where the kernel-weighted fluid fraction
+
+    phi(x, y) = sum_j V_j W(|(x, y) - x_j|, h),   V_j = dx^2,
+
+falls below 1/2, going up from the first wet level (phi >= 1/2) of the column: the top of the
+water that is connected to the bed. A lone drop of spray has phi = V W(0) = 0.27 < 1/2 and is not
+seen; a plunging jet over an air pocket is seen at the pocket's lower edge, as a resistance
+gauge that is wetted from below would see it.
+"""
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..sph.kernel_numpy import KAPPA, cubic_spline
+
+
+def _phi(x, ys, near, dx, h):
+    """Fluid fraction at (x, y) for each y in ys, from the particles ``near`` x."""
+    r = np.hypot(x - near[:, 0][None, :], ys[:, None] - near[:, 1][None, :])
+    return dx * dx * cubic_spline(r, h).sum(axis=1)
+
+
+def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
+    """Height y of the free surface above each x in xs [m]; NaN where the column is dry.
+
+    The column is scanned at dy = dx/2 (phi varies on the kernel's scale 2h = 2.6 dx), then
+    the crossing is resolved at dx/16 inside the bracketing step and interpolated linearly.
+    """
+    pos = pos[np.isfinite(pos).all(axis=1)]
+    xs = np.atleast_1d(np.asarray(xs, float))
+    out = np.full(len(xs), np.nan)
+    coarse, fine = dx / 2, dx / 16
+    order = np.argsort(pos[:, 0])
+    px = pos[order, 0]
+    for n, x in enumerate(xs):
+        lo, hi = np.searchsorted(px, [x - 2 * h, x + 2 * h])
+        near = pos[order[lo:hi]]
+        if len(near) == 0:
+            continue
+        ys = np.arange(near[:, 1].min(), near[:, 1].max() + 2 * h + coarse, coarse)
+        phi = _phi(x, ys, near, dx, h)
+        wet = np.flatnonzero(phi >= 0.5)
+        if len(wet) == 0:
+            continue
+        below = wet[0] + np.flatnonzero(phi[wet[0]:] < 0.5)
+        if len(below) == 0:
+            continue
+        k = below[0]  # first dry level above the connected column: refine the crossing
+        yf = ys[k - 1] + fine * np.arange(9)
+        pf = _phi(x, yf, near, dx, h)
+        j = max(int(np.argmax(pf < 0.5)), 1)
+        out[n] = yf[j - 1] + fine * (pf[j - 1] - 0.5) / (pf[j - 1] - pf[j])
+    return out
+
+
+def fluid_fraction(pos, dx, h, xs, ys):
+    """Kernel fluid fraction phi(x, y) = sum_j dx^2 W(|(x, y) - x_j|, h) on the grid xs x ys.
+
+    pos: (N, 2) particle positions [m]; dx: particle spacing (V_j = dx^2); h: smoothing
+    length [m]; xs, ys: grid coordinates (any order). Returns phi[len(ys), len(xs)]; ~1 inside
+    the water, 1/2 at its surface, 0 further than 2h from every particle. The pairs within 2h
+    come from two k-d trees (scipy.spatial.cKDTree.sparse_distance_matrix).
+    """
+    xs = np.atleast_1d(np.asarray(xs, float))
+    ys = np.atleast_1d(np.asarray(ys, float))
+    phi = np.zeros(len(ys) * len(xs))
+    pos = np.asarray(pos, float).reshape(-1, 2)
+    pos = pos[np.isfinite(pos).all(axis=1)]
+    R = KAPPA * h
+    if len(xs) and len(ys) and len(pos):
+        keep = ((pos[:, 0] >= xs.min() - R) & (pos[:, 0] <= xs.max() + R)
+                & (pos[:, 1] >= ys.min() - R) & (pos[:, 1] <= ys.max() + R))
+        if keep.any():
+            X, Y = np.meshgrid(xs, ys)
+            grid = cKDTree(np.column_stack([X.ravel(), Y.ravel()]))
+            pairs = grid.sparse_distance_matrix(cKDTree(pos[keep]), R, output_type="coo_matrix")
+            phi = dx * dx * np.bincount(pairs.row, weights=cubic_spline(pairs.data, h),
+                                        minlength=len(phi))
+    return phi.reshape(len(ys), len(xs))

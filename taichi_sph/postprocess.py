@@ -1,0 +1,46 @@
+"""After a run: the analyses, the pictures, the ParaView files and the report, all made from
+the run directory alone, so ``taichi-sph analyze`` can remake them on any old run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .rundir import RunDir, load_summary
+
+
+def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
+    """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
+    an unstable run's records end early. What applies follows from summary.json: the Stokes
+    check for a flume without beach, the breaker analysis for a beach."""
+    run_dir = Path(run_dir)
+    summary = load_summary(run_dir)
+    case = _case_output(run_dir)
+    if analyze and summary.get("wave") and summary.get("gauges") and not summary.get("beach"):
+        from .analysis.stokes import analyze_run
+        from .viz.stokes_plot import plot_stokes
+
+        analyze_run(run_dir)
+        plot_stokes(run_dir)
+    if analyze and summary.get("wave") and summary.get("beach"):
+        from .analysis.breaking import analyze_breaking
+        from .viz.surf_figures import breaker_figures
+
+        analyze_breaking(run_dir)
+        breaker_figures(run_dir)
+    if render and case.get("render", True):
+        from .viz.frames import render_run
+
+        render_run(run_dir, fps=case.get("fps", 10))
+    if case.get("vtk", True):
+        from .viz.paraview import write_vtk
+
+        write_vtk(run_dir)
+    from .viz.html_report import write_report
+
+    write_report(run_dir)
+
+
+def _case_output(run_dir: Path) -> dict:
+    """The [output] section of the run's case.toml (empty if there is none)."""
+    path = run_dir / "case.toml"
+    return RunDir(run_dir).read_case().get("output", {}) if path.exists() else {}

@@ -1,0 +1,151 @@
+"""Running a case: build it, step the solver, and write the run directory as it goes.
+
+One code path runs every case. The loop lands exactly on snapshot and gauge times (the step
+is shortened to reach them), checks the run's health every few steps, writes a checkpoint at
+an interval and on Ctrl-C or SIGTERM, and can resume from that checkpoint bit for bit.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.surface import free_surface
+from ..case import geometry
+from ..case.wave import wave_info, wavemaker
+from ..rundir import GaugeWriter, RunDir
+from .checkpoint import StopFlag, restore, write_checkpoint
+from .health import HEALTH_EVERY, health, lost_particles
+from .progress import Progress
+
+WARMUP_STEPS = 25  # steps compiled and warmed up before the run-time estimate is measured
+
+
+def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | None = None,
+             stop_after_steps: int | None = None) -> dict:
+    """Run a validated case into run directory ``out``; return its summary. The analysis,
+    pictures and report that follow a run are ``taichi_sph.postprocess``'s."""
+    from ..sph.solver import Solver
+
+    rd = RunDir(out)
+    setup, motion = geometry.build(cfg), wavemaker(cfg)
+    solver = Solver(setup, cfg, motion)
+    c, out_cfg = cfg["case"], cfg["output"]
+    names = [f"g{i + 1}" for i in range(len(cfg["gauges"]["x"]))]
+    fluid_mass0 = float(solver.ps.m.to_numpy()[:solver.ps.n_fluid].sum())
+    if resume and rd.checkpoint.exists():
+        summary, counters = restore(rd, solver)
+    else:
+        rd.create()
+        rd.write_case(cfg)
+        summary = _initial_summary(cfg, setup, solver, motion, names)
+        counters = {"snapshot": 0, "gauge": 0, "wall_seconds": 0.0}
+        rd.write_summary(summary)
+    gauges = None
+    if names:
+        gauges = GaugeWriter(rd.gauges_path, names, append=counters["gauge"] > 0)
+        gauge_x = np.asarray(cfg["gauges"]["x"])
+    every_snap, every_gauge = c["snapshot_every"], cfg["gauges"]["every"]
+    next_checkpoint = solver.t + out_cfg["checkpoint_every"]
+    bar = Progress(c["t_end"], solver.t, enabled=progress)
+    status, message = "completed", None
+    start_steps = solver.steps
+    with StopFlag() as stop:
+        while True:
+            t_snap = counters["snapshot"] * every_snap
+            if solver.t >= t_snap - 1e-9 * every_snap:
+                summary["snapshots"].append({"index": counters["snapshot"], "t": solver.t,
+                                             "file": rd.write_snapshot(counters["snapshot"],
+                                                                       solver.t, solver.state())})
+                counters["snapshot"] += 1
+                t_snap = counters["snapshot"] * every_snap
+            t_gauge = counters["gauge"] * every_gauge
+            if gauges and solver.t >= t_gauge - 1e-9 * every_gauge:
+                x = solver.ps.x.to_numpy()[:solver.ps.n_fluid]
+                gauges.write(solver.t, free_surface(x, solver.dx, gauge_x, h=solver.h)
+                             - setup.still_water_level)
+                counters["gauge"] += 1
+                t_gauge = counters["gauge"] * every_gauge
+            if solver.t >= c["t_end"] - 1e-9 * every_snap:
+                break
+            if stop.raised or (stop_after_steps and solver.steps - start_steps >= stop_after_steps):
+                status = "interrupted"
+                message = f"stopped by {stop.raised or 'request'} at t = {solver.t:.4f} s"
+                break
+            if solver.t >= next_checkpoint:
+                write_checkpoint(rd, solver, summary, counters)
+                next_checkpoint += out_cfg["checkpoint_every"]
+            targets = [t_snap, c["t_end"]] + ([t_gauge] if gauges else [])
+            tic = time.perf_counter()
+            solver.step(dt_max=min(targets) - solver.t)
+            counters["wall_seconds"] += time.perf_counter() - tic
+            bar.update(solver.t, solver.steps, solver.dt, solver.ps.n_fluid,
+                       counters["wall_seconds"])
+            if solver.steps - start_steps == WARMUP_STEPS:
+                tic_estimate = time.perf_counter()
+            elif solver.steps - start_steps == 2 * WARMUP_STEPS:
+                per_step = (time.perf_counter() - tic_estimate) / WARMUP_STEPS
+                print(f"  measured {1e3 * per_step:.2f} ms per step: about "
+                      f"{per_step * (c['t_end'] - solver.t) / solver.dt / 60:.1f} min to go",
+                      file=sys.stderr, flush=True)
+            if solver.steps % HEALTH_EVERY == 0:
+                message = health(solver, solver.t)
+                if message:
+                    status = "unstable"
+                    summary["snapshots"].append({
+                        "index": counters["snapshot"], "t": solver.t,
+                        "file": rd.write_snapshot(counters["snapshot"], solver.t,
+                                                  solver.state())})
+                    counters["snapshot"] += 1
+                    break
+    bar.close()
+    write_checkpoint(rd, solver, summary, counters)
+    x = solver.ps.x.to_numpy()[:solver.ps.n_fluid]
+    lost = lost_particles(x, setup.domain)
+    m = solver.ps.m.to_numpy()[:solver.ps.n_fluid]
+    rho = solver.ps.rho.to_numpy()[:solver.ps.n_fluid]
+    summary.update({
+        "steps": solver.steps, "t": solver.t, "wall_seconds": counters["wall_seconds"],
+        "particle_steps_per_second": solver.ps.n_fluid * solver.steps
+        / max(counters["wall_seconds"], 1e-9),
+        "mass_error": float(m[~lost].sum()) / fluid_mass0 - 1.0,
+        "volume_error": float((m / rho).sum() / (m / solver.hydrostatic_density(
+            setup.fluid_pos)).sum() - 1.0),
+        "fluid_particles_lost": int(lost.sum()), "status": status})
+    if message:
+        summary["message"] = message
+    rd.write_summary(summary)
+    if status != "completed":
+        print(f"taichi-sph: run {status}: {message}; outputs kept in {out}", file=sys.stderr)
+    return rd.read_summary()
+
+
+def _initial_summary(cfg, setup, solver, motion, names) -> dict:
+    x0, x1, y0, y1 = setup.domain
+    return {
+        "case": cfg["case"]["name"], "description": cfg["case"]["description"],
+        "dx": solver.dx, "h": solver.h, "rho0": solver.rho0, "c0": solver.c0, "g": solver.g,
+        "n_fluid": solver.ps.n_fluid, "n_boundary": solver.ps.n_boundary,
+        "steps": 0, "t": 0.0, "t_end": cfg["case"]["t_end"], "wall_seconds": 0.0,
+        "particle_steps_per_second": 0.0, "mass_error": 0.0, "fluid_particles_lost": 0,
+        "status": "running",
+        "domain": {"x_min": x0, "x_max": x1, "y_min": y0, "y_max": y1},
+        "still_water_level": setup.still_water_level,
+        "beach": ({"toe": cfg["geometry"]["beach_toe"], "slope": cfg["geometry"]["beach_slope"]}
+                  if cfg["case"]["geometry"] == "flume" and cfg["geometry"]["beach_slope"] > 0
+                  else None),
+        "walls": [{"name": w.name, "points": w.points.tolist(), "moving": w.moving}
+                  for w in setup.walls],
+        "absorber": ({"start": cfg["absorber"]["start"], "end": setup.domain[1]}
+                     if cfg["absorber"]["start"] else None),
+        "gauges": [{"name": n, "x": x} for n, x in zip(names, cfg["gauges"]["x"])],
+        "wave": wave_info(cfg, motion),
+        "snapshots": [],
+    }
+
+
+def default_out(cfg: dict) -> Path:
+    return Path("renders") / cfg["case"]["name"]

@@ -1,0 +1,217 @@
+"""The WCSPH solver of the paper's section 2: one ``step()`` advances every particle by dt.
+
+A step, in the order ``step()`` runs it (docs/numerics.md gives the reasons):
+
+    1. walls:       the paddle moves to X0(t); ghosts are mirrored across every wall
+    2. neighbours:  the cell grid is rebuilt (fluid, boundary and ghost particles)
+    3. continuity:  d rho/dt (eq. 6, optionally + delta-SPH) and the XSPH correction
+    4. density:     rho <- rho + dt d rho/dt, p from the Tait EOS (eq. 8); ghosts follow
+    5. momentum:    du/dt (eq. 7) = pressure + artificial viscosity (eq. 9) + artificial
+                    pressure + Lennard-Jones walls + gravity, with the new pressure
+    6. motion:      u <- u + dt du/dt, x <- x + dt (u + XSPH): symplectic Euler
+    7. time step:   next dt from the CFL, force and viscous conditions
+"""
+
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+import taichi as ti
+
+from . import eos
+from .absorber import damping_rate
+from .artificial_pressure import artificial_pressure
+from .boundary import Walls, lennard_jones
+from .density_diffusion import density_diffusion
+from .kernel import KAPPA, W_and_grad_W
+from .kernel_numpy import cubic_spline
+from .kinds import Kind
+from .neighbours import NeighbourGrid
+from .particles import Particles
+from .viscosity import PHI2_OVER_H2, artificial_viscosity
+from .xsph import xsph
+
+if TYPE_CHECKING:
+    from ..case.geometry import Setup
+
+RHO0 = 1000.0  # reference density of water [kg/m^3]
+tait_pressure = ti.func(eos.pressure)
+
+
+@ti.data_oriented
+class Solver:
+    def __init__(self, setup: "Setup", cfg: dict, motion=None, g: float = 9.81):
+        num, bnd = cfg["numerics"], cfg["boundary"]
+        real = ti.f32 if num["precision"] == "f32" else ti.f64
+        self.setup, self.motion = setup, motion
+        self.dx = setup.dx
+        self.h = num["h_over_dx"] * self.dx
+        self.rho0, self.g = RHO0, g
+        self.c0 = num["c0_factor"] * setup.u_ref
+        self.B = eos.tait_B(self.c0, self.rho0)
+        self.alpha, self.eps = num["alpha"], num["xsph_eps"]
+        self.artificial_pressure = num["artificial_pressure"]
+        self.W_dx = float(cubic_spline(self.dx, self.h))
+        self.diffusion = num["density_diffusion"] == "fourtakas"
+        self.delta = num["delta"]
+        self.cfl = num["cfl"]
+        self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
+        self.lj_r0 = bnd["spacing_over_dx"] * self.dx
+        self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
+        ab = cfg.get("absorber", {})
+        self.absorb = ab.get("start", 0.0) > 0.0 and motion is not None
+        self.absorber_start = ab.get("start", 0.0)
+        self.absorber_end = setup.domain[1]
+        self.absorber_gamma = ab.get("strength", 0.0) * (motion.sigma if motion else 0.0)
+
+        seg_a, seg_b, seg_group, seg_moving = setup.segments()
+        nf, nb = len(setup.fluid_pos), len(setup.boundary_pos)
+        self.ps = Particles(nf, nb, int(seg_group.max()) + 1, real)
+        self.walls = Walls(self.ps, seg_a, seg_b, seg_group, seg_moving, real, h=self.h,
+                           rho0=self.rho0, B=self.B, g=g,
+                           hydrostatic_ghosts=num["ghost_pressure"] == "hydrostatic",
+                           no_slip=bnd["no_slip"])
+        self.grid = NeighbourGrid(self.ps, setup.domain, KAPPA * self.h)
+        self.stats = ti.field(real, 2)  # max |du/dt|, max mu over the fluid
+        self.t, self.steps = 0.0, 0
+        self.dt = self.cfl * self.h / self.c0
+        rho = self.hydrostatic_density(setup.fluid_pos)
+        self.ps.load(setup.fluid_pos, rho, rho * self.dx**2, setup.boundary_pos,
+                     setup.boundary_kind)
+        self._update_pressure()
+        self._set_paddle(0.0)
+
+    def hydrostatic_density(self, pos: np.ndarray) -> np.ndarray:
+        """Density that holds still water at rest: p = rho0 g (surface - y), eq. 8 inverted."""
+        p = self.rho0 * self.g * (self.setup.surface_level - pos[:, 1])
+        return eos.density(p, self.rho0, self.B)
+
+    def _set_paddle(self, t: float):
+        if self.motion is not None:
+            self.walls.set_paddle(float(self.motion.position(t)), float(self.motion.velocity(t)),
+                                  float(self.motion.acceleration(t)))
+            self.walls.move_paddle()
+
+    # --- per-pair physics, called for every neighbour j of fluid particle i ---------------
+
+    @ti.func
+    def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
+        ps = self.ps
+        if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
+            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            u_ij = ps.u[i] - ps.u[j]
+            acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
+            if ti.static(self.diffusion):
+                acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.m[j], r_ij, r2, gW,
+                                              self.delta, self.h, self.c0, self.rho0,
+                                              self.g)
+            acc.xsph += xsph(u_ij, ps.m[j], ps.rho[i], ps.rho[j], w)
+
+    @ti.func
+    def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
+        ps = self.ps
+        if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
+            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            u_ij = ps.u[i] - ps.u[j]
+            P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
+            if ti.static(self.artificial_pressure):
+                P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
+            if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
+                if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
+                    u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
+            Pi = artificial_viscosity(u_ij, r_ij, r2, ps.rho[i], ps.rho[j], self.alpha,
+                                      self.h, self.c0)  # eq. 9
+            acc.a -= ps.m[j] * (P + Pi) * gW
+            acc.mu = ti.max(acc.mu, ti.abs(u_ij.dot(r_ij)) / (r2 + PHI2_OVER_H2 * self.h**2))
+        elif r2 < self.lj_r0**2:  # a wall or paddle particle
+            acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
+                                   self.lj_p1, self.lj_p2)
+
+    # --- kernels, one per substep ---------------------------------------------------------
+
+    @ti.kernel
+    def _continuity(self):
+        for i in range(self.ps.n_fluid):
+            acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]))
+            self.grid.search_neighbours(i, self._continuity_pair, acc)
+            self.ps.drho[i] = acc.drho
+            self.ps.u_xsph[i] = self.eps * acc.xsph
+
+    @ti.func
+    def _pressure(self, i):
+        self.ps.p[i] = tait_pressure(self.ps.rho[i], self.rho0, self.B)  # eq. 8
+        self.ps.P[i] = self.ps.p[i] / self.ps.rho[i] ** 2
+
+    @ti.kernel
+    def _update_density(self, dt: float):
+        for i in range(self.ps.n_fluid):
+            self.ps.rho[i] += dt * self.ps.drho[i]
+            self._pressure(i)
+
+    @ti.kernel
+    def _update_pressure(self):
+        for i in range(self.ps.n_fluid):
+            self._pressure(i)
+
+    @ti.kernel
+    def _momentum(self):
+        for k in self.stats:
+            self.stats[k] = 0.0
+        for i in range(self.ps.n_fluid):
+            acc = ti.Struct(a=ti.Vector([0.0, -self.g]), mu=0.0)
+            self.grid.for_neighbours(i, self._momentum_pair, acc)
+            self.ps.a[i] = acc.a
+            ti.atomic_max(self.stats[0], acc.a.norm())
+            ti.atomic_max(self.stats[1], acc.mu)
+
+    @ti.kernel
+    def _update_motion(self, dt: float):
+        for i in range(self.ps.n_fluid):
+            u = self.ps.u[i] + dt * self.ps.a[i]
+            if ti.static(self.absorb):
+                u /= 1.0 + dt * damping_rate(self.ps.x[i][0], self.absorber_start,
+                                             self.absorber_end, self.absorber_gamma)
+            self.ps.u[i] = u
+            self.ps.x[i] += dt * (u + self.ps.u_xsph[i])
+
+    def step(self, dt_max: float = math.inf) -> float:
+        """Advance by one time step (at most dt_max); returns the dt taken."""
+        dt = min(self.dt, dt_max)
+        self._set_paddle(self.t)  # 1. walls
+        self.walls.make_ghosts()
+        self.walls.ghost_state()
+        self.grid.build()  # 2. neighbours
+        self._continuity()  # 3. continuity
+        self._update_density(dt)  # 4. density
+        self.walls.ghost_state()
+        self._momentum()  # 5. momentum
+        self._update_motion(dt)  # 6. motion
+        self.t += dt
+        self.steps += 1
+        self.dt = self.next_dt()  # 7. time step
+        return dt
+
+    @ti.kernel
+    def next_dt(self) -> float:
+        """dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
+        DualSPHysics; docs/references.md 4.7)."""
+        dt_force = ti.sqrt(self.h / ti.max(self.stats[0], 1e-12))
+        dt_cv = self.h / (self.c0 + self.h * self.stats[1])
+        return self.cfl * ti.min(dt_force, dt_cv)
+
+    def restore(self, x, u, rho, t: float, dt: float, steps: int):
+        """Put the fluid back to a checkpointed state (ghosts follow at the next step)."""
+        nf = self.ps.n_fluid
+        for field, value in ((self.ps.x, x), (self.ps.u, u), (self.ps.rho, rho)):
+            full = field.to_numpy()
+            full[:nf] = value
+            field.from_numpy(full)
+        self._update_pressure()
+        self.t, self.dt, self.steps = t, dt, steps
+        self._set_paddle(t)
+
+    def state(self) -> dict:
+        """Fluid and boundary particles at time t (the paddle moved to X0(t))."""
+        self._set_paddle(self.t)
+        return self.ps.state()
