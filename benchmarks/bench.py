@@ -3,23 +3,29 @@
 
 One command (docs/performance.md says what it measures and how to read it):
 
-    python benchmarks/bench.py [--sizes 5000 20000 80000] [--threads 1 2] [--steps 200]
-                               [--warmup 50] [--repeats 3] [--no-pysph]
-                               [--out benchmarks/results.json]
+    python benchmarks/bench.py [--sizes 5000 20000 80000 320000] [--disordered-sizes 5000 20000]
+                               [--threads 1 2] [--steps 200] [--warmup 50] [--repeats 3]
+                               [--no-pysph] [--pysph-sizes ...] [--out benchmarks/results.json]
 
-For each repeat, thread count and size it runs, each in a fresh subprocess, first our
-dam break (cases/dambreak.toml, dx chosen so the column holds about N fluid particles),
-then PySPH's (pysph.examples.dam_break_2d through benchmarks/pysph_dambreak.py, in its own
-virtual environment benchmarks/.pysph-venv, built on first use), so the two see the same
-machine load. Each run steps ``--warmup`` steps (JIT compile, caches), then times ``--steps``
-steps. Afterwards one profiled run of ours per (size, threads) gives the split of a step
-between grid build, neighbour passes, ghosts and update (Taichi's kernel profiler).
+Two windows of our dam break (cases/dambreak.toml, dx chosen so the column holds about N
+fluid particles): ``lattice``, the first steps after the release, while the particles are
+still the initial lattice; ``disordered``, steps from the state at 0.6 s, when the surge has
+hit the far wall and is climbing it. That state is made once per size by running the dam
+break from the release, a run timed as a whole (``whole run``) and cached in
+benchmarks/.cache. For each repeat, thread count, window and size it runs, each in a fresh
+subprocess, first ours, then, in the lattice window, PySPH's (pysph.examples.dam_break_2d
+through benchmarks/pysph_dambreak.py, in its own virtual environment benchmarks/.pysph-venv,
+built on first use), so the two see the same machine load. Each run steps ``--warmup`` steps
+(JIT compile, caches), then times ``--steps`` steps. Afterwards one profiled run of ours per
+(window, size, threads) gives the split of a step between grid build, neighbour passes, ghosts
+and update (Taichi's kernel profiler).
 
 Throughput = n_fluid x steps / wall time of the timed steps. The table shows medians over
 the repeats (min and max in the JSON), the ratio ours / PySPH of the medians, and the
 flatness of our cost per particle-step from the smallest to the largest size.
 
-Internal entry points (what the subprocesses run): ``bench.py _ours ...``.
+Internal entry points (what the subprocesses run): ``bench.py _ours ...``,
+``bench.py _generate ...``.
 """
 
 from __future__ import annotations
@@ -49,12 +55,14 @@ PYSPH_SPEC = "pysph==1.0b2"
 # Kernel-name prefixes of each part of our step (Taichi names a kernel's offloaded tasks
 # NAME_cNN_0_kernel_K_range_for / _serial; every task of a kernel counts to its part).
 PARTS = {
-    "grid": ("_sort",),
+    "grid": ("build", "fluid_order", "permute"),
     "continuity": ("_continuity",),
     "momentum": ("_momentum",),
-    "ghosts": ("make_ghosts", "ghost_state", "move_paddle"),
-    "update": ("_update_density", "_update_motion", "next_dt", "_update_pressure"),
+    "ghosts": ("make_ghosts",),
+    "update": ("_update_density", "_update_motion", "_update_pressure"),
 }
+CACHE = HERE / ".cache"  # dam-break states at T_DISORDERED, made on first use
+T_DISORDERED = 0.6  # s: the surge has hit the far wall and is climbing it
 KERNEL_NAME = re.compile(r"^(?P<base>.+?)_c\d+_\d+_kernel_\d+_")
 
 
@@ -82,6 +90,7 @@ def ours_worker(argv: list[str]) -> dict:
     p.add_argument("--steps", type=int, required=True)
     p.add_argument("--warmup", type=int, required=True)
     p.add_argument("--profile", action="store_true")
+    p.add_argument("--window", choices=("lattice", "disordered"), default="lattice")
     a = p.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     os.environ.setdefault("TI_SKIP_VERSION_CHECK", "ON")
@@ -104,6 +113,8 @@ def ours_worker(argv: list[str]) -> dict:
     from taichi_sph.sph.solver import Solver
 
     solver = Solver(geometry.build(cfg), cfg)
+    if a.window == "disordered":
+        solver.restore(dict(np.load(disordered_state(a.n))))
     ti.sync()
     setup_s = time.perf_counter() - tic
 
@@ -127,7 +138,8 @@ def ours_worker(argv: list[str]) -> dict:
     nf = solver.ps.n_fluid
     x = solver.ps.x.to_numpy()[:nf]
     out = {
-        "code": "ours", "n_target": a.n, "n_fluid": nf, "n_boundary": solver.ps.n_boundary,
+        "code": "ours", "window": a.window, "n_target": a.n, "n_fluid": nf,
+        "n_boundary": solver.ps.n_boundary, "n_ghost": int(solver.ps.n_ghost[None]),
         "dx": dx, "h": solver.h, "threads": a.threads, "arch": arch,
         "precision": cfg["numerics"]["precision"], "steps": a.steps, "warmup": a.warmup,
         "wall_s": wall, "particle_steps_per_s": nf * a.steps / wall,
@@ -140,6 +152,46 @@ def ours_worker(argv: list[str]) -> dict:
     if profile:
         out["profile"] = profile
     return out
+
+
+def disordered_state(n: int) -> Path:
+    return CACHE / f"dambreak_{n}_t{T_DISORDERED:g}.npz"
+
+
+def generate_worker(argv: list[str]) -> dict:
+    """The whole run from the release to T_DISORDERED (timed: a disordered flow's real cost,
+    splashes and all), its last state saved for the disordered window."""
+    p = argparse.ArgumentParser(prog="bench.py _generate")
+    p.add_argument("--n", type=int, required=True)
+    p.add_argument("--threads", type=int, required=True)
+    a = p.parse_args(argv)
+    sys.path.insert(0, str(ROOT))
+    import numpy as np
+
+    from taichi_sph.case.loading import load_case
+    from taichi_sph.run.backend import init_taichi
+
+    dx = float(f"{dx_for(load_case(CASE), a.n):.6g}")
+    cfg = load_case(CASE, [f"numerics.dx={dx!r}"])
+    init_taichi("cpu", threads=a.threads, precision=cfg["numerics"]["precision"])
+    import taichi as ti
+
+    from taichi_sph.case import geometry
+    from taichi_sph.sph.solver import Solver
+
+    solver = Solver(geometry.build(cfg), cfg)
+    solver.step()  # compile
+    tic = time.perf_counter()
+    while solver.t < T_DISORDERED:
+        solver.step(dt_max=T_DISORDERED - solver.t)
+    ti.sync()
+    wall = time.perf_counter() - tic
+    CACHE.mkdir(exist_ok=True)
+    np.savez(disordered_state(a.n), **solver.checkpoint())
+    nf = solver.ps.n_fluid
+    return {"code": "ours", "window": f"whole run 0-{T_DISORDERED:g} s", "n_target": a.n,
+            "n_fluid": nf, "threads": a.threads, "steps": solver.steps - 1, "wall_s": wall,
+            "particle_steps_per_s": nf * (solver.steps - 1) / wall, "t_end": solver.t}
 
 
 def kernel_split(wall: float) -> dict:
@@ -229,9 +281,10 @@ def run_child(cmd: list[str], threads: int, timeout: float, log) -> dict | None:
     return None
 
 
-def ours_cmd(n, threads, steps, warmup, profile=False):
+def ours_cmd(n, threads, steps, warmup, window="lattice", profile=False):
     cmd = [sys.executable, str(Path(__file__).resolve()), "_ours", "--n", str(n),
-           "--threads", str(threads), "--steps", str(steps), "--warmup", str(warmup)]
+           "--threads", str(threads), "--steps", str(steps), "--warmup", str(warmup),
+           "--window", window]
     return cmd + (["--profile"] if profile else [])
 
 
@@ -247,47 +300,61 @@ def stats(values: list[float]) -> dict:
             "n": len(values)}
 
 
-def summarize(runs: list[dict], profiles: list[dict], sizes, threads) -> dict:
+def _pick(runs, code, key):
+    window, n, t = key
+    return [r for r in runs if r["code"] == code and r["n_target"] == n
+            and r["threads"] == t and r.get("window", "lattice") == window]
+
+
+def summarize(runs: list[dict], profiles: list[dict], windows: dict, threads) -> dict:
     rows = []
-    for t in threads:
-        for n in sizes:
-            mine = [r for r in runs if r["code"] == "ours" and r["n_target"] == n
-                    and r["threads"] == t]
-            theirs = [r for r in runs if r["code"] == "pysph" and r["n_target"] == n
-                      and r["threads"] == t]
-            prof = next((p for p in profiles if p["n_target"] == n and p["threads"] == t), None)
-            o = stats([r["particle_steps_per_s"] for r in mine])
-            s = stats([r["particle_steps_per_s"] for r in theirs])
-            rows.append({
-                "n_target": n, "threads": t,
-                "ours_n_fluid": mine[0]["n_fluid"] if mine else None,
-                "pysph_n_fluid": theirs[0]["n_fluid"] if theirs else None,
-                "ours_particle_steps_per_s": o, "pysph_particle_steps_per_s": s,
-                "ratio_ours_over_pysph": (o["median"] / s["median"]
-                                          if o["median"] and s["median"] else None),
-                "ours_jit_s": stats([r["jit_s"] for r in mine]),
-                "ours_step_s": stats([r["step_s"] for r in mine]),
-                "pysph_compile_s": stats([r["compile_s"] for r in theirs
-                                          if r.get("compile_s") is not None]),
-                "ours_split": prof["profile"]["fractions"] if prof else None,
-                "ours_profiled_particle_steps_per_s": (prof["particle_steps_per_s"]
-                                                       if prof else None),
-            })
-    flat = {}
-    for t in threads:
-        for code in ("ours", "pysph"):
-            key = f"{code}_particle_steps_per_s"
-            pts = [(r[f"{code}_n_fluid"], r[key]["median"]) for r in rows
-                   if r["threads"] == t and r[key]["median"]]
-            if len(pts) >= 2:
-                (n0, v0), (n1, v1) = min(pts), max(pts)
-                flat.setdefault(str(t), {})[code] = {
-                    "n_small": n0, "n_large": n1,
-                    "ns_per_particle_step_small": 1e9 / v0,
-                    "ns_per_particle_step_large": 1e9 / v1,
-                    "flatness_cost_large_over_small": v0 / v1,
-                }
-    return {"rows": rows, "flatness": flat}
+    for window, sizes in windows.items():
+        for t in threads:
+            for n in sizes:
+                key = (window, n, t)
+                mine, theirs = _pick(runs, "ours", key), _pick(runs, "pysph", key)
+                prof = next(iter(_pick(profiles, "ours", key)), None)
+                o = stats([r["particle_steps_per_s"] for r in mine])
+                s = stats([r["particle_steps_per_s"] for r in theirs])
+                rows.append({
+                    "window": window, "n_target": n, "threads": t,
+                    "ours_n_fluid": mine[0]["n_fluid"] if mine else None,
+                    "pysph_n_fluid": theirs[0]["n_fluid"] if theirs else None,
+                    "ours_particle_steps_per_s": o, "pysph_particle_steps_per_s": s,
+                    "ratio_ours_over_pysph": (o["median"] / s["median"]
+                                              if o["median"] and s["median"] else None),
+                    "ours_jit_s": stats([r["jit_s"] for r in mine]),
+                    "ours_step_s": stats([r["step_s"] for r in mine]),
+                    "pysph_compile_s": stats([r["compile_s"] for r in theirs
+                                              if r.get("compile_s") is not None]),
+                    "ours_split": prof["profile"]["fractions"] if prof else None,
+                    "ours_profiled_particle_steps_per_s": (prof["particle_steps_per_s"]
+                                                           if prof else None),
+                })
+    flat, scaling = {}, {}
+    for window in windows:
+        for t in threads:
+            for code in ("ours", "pysph"):
+                key = f"{code}_particle_steps_per_s"
+                pts = [(r[f"{code}_n_fluid"], r[key]["median"]) for r in rows
+                       if r["window"] == window and r["threads"] == t and r[key]["median"]]
+                if len(pts) >= 2:
+                    (n0, v0), (n1, v1) = min(pts), max(pts)
+                    flat.setdefault(window, {}).setdefault(str(t), {})[code] = {
+                        "n_small": n0, "n_large": n1,
+                        "ns_per_particle_step_small": 1e9 / v0,
+                        "ns_per_particle_step_large": 1e9 / v1,
+                        "flatness_cost_large_over_small": v0 / v1,
+                    }
+        for r in rows:
+            one = next((q for q in rows if q["window"] == r["window"] and q["threads"] == 1
+                        and q["n_target"] == r["n_target"]), None)
+            a, b = r["ours_particle_steps_per_s"]["median"], None
+            if one:
+                b = one["ours_particle_steps_per_s"]["median"]
+            if r["window"] == window and r["threads"] > 1 and a and b:
+                scaling.setdefault(window, {})[str(r["n_target"])] = a / b
+    return {"rows": rows, "flatness": flat, "thread_scaling": scaling}
 
 
 def fmt_m(st: dict) -> str:
@@ -297,7 +364,7 @@ def fmt_m(st: dict) -> str:
 
 
 def print_table(summary: dict):
-    head = (f"{'N ours/pysph':>15} {'thr':>3} {'ours M p-steps/s':>20} "
+    head = (f"{'window':>10} {'N ours/pysph':>15} {'thr':>3} {'ours M p-steps/s':>20} "
             f"{'PySPH M p-steps/s':>20} {'ratio':>6} {'jit s':>5}  "
             "split: grid cont mom ghost upd other (%)")
     print("\n" + head)
@@ -313,7 +380,8 @@ def print_table(summary: dict):
             split = " ".join(f"{100 * v:4.0f}" for v in (
                 sp["grid"], sp["continuity"], sp["momentum"], sp["ghosts"], sp["update"],
                 other))
-        print(f"{nn:>15} {r['threads']:>3} {fmt_m(r['ours_particle_steps_per_s']):>20} "
+        print(f"{r['window']:>10} {nn:>15} {r['threads']:>3} "
+              f"{fmt_m(r['ours_particle_steps_per_s']):>20} "
               f"{fmt_m(r['pysph_particle_steps_per_s']):>20} {ratio:>6} "
               f"{jit if jit is None else f'{jit:.1f}':>5}  {split}")
     rows = summary["rows"]
@@ -327,12 +395,20 @@ def print_table(summary: dict):
             print(f"note: PySPH at {r['threads']} threads is {s1 / sp:.0f}x slower than at 1 "
                   f"(N ~ {r['n_target']}): OpenMP threads spinning on busy cores; is the "
                   "machine quiet? (OMP_WAIT_POLICY=passive avoids it, docs/performance.md)")
-    for t, codes in summary["flatness"].items():
-        for code, f in codes.items():
-            print(f"flatness ({code}, {t} thread(s)): cost per particle-step "
-                  f"{f['ns_per_particle_step_small']:.0f} ns at N = {f['n_small']} -> "
-                  f"{f['ns_per_particle_step_large']:.0f} ns at N = {f['n_large']}: "
-                  f"x{f['flatness_cost_large_over_small']:.2f}")
+    for window, per_t in summary["flatness"].items():
+        for t, codes in per_t.items():
+            for code, f in codes.items():
+                print(f"flatness ({window}, {code}, {t} thread(s)): cost per particle-step "
+                      f"{f['ns_per_particle_step_small']:.0f} ns at N = {f['n_small']} -> "
+                      f"{f['ns_per_particle_step_large']:.0f} ns at N = {f['n_large']}: "
+                      f"x{f['flatness_cost_large_over_small']:.2f}")
+    for window, per_n in summary["thread_scaling"].items():
+        for n, x in per_n.items():
+            print(f"threads ({window}, N ~ {n}): ours 2 / 1 threads = x{x:.2f}")
+    for w in summary.get("whole_runs", []):
+        print(f"whole run ({w['window']}, N = {w['n_fluid']}, {w['threads']} threads): "
+              f"{w['steps']} steps in {w['wall_s']:.0f} s, "
+              f"{w['particle_steps_per_s'] / 1e6:.2f} M p-steps/s")
 
 
 def machine() -> dict:
@@ -361,12 +437,18 @@ def machine() -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] == "_ours":
-        print(RESULT_TAG + json.dumps(ours_worker(argv[1:])), flush=True)
+    if argv and argv[0] in ("_ours", "_generate"):
+        worker = ours_worker if argv[0] == "_ours" else generate_worker
+        print(RESULT_TAG + json.dumps(worker(argv[1:])), flush=True)
         return 0
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--sizes", type=int, nargs="+", default=[5000, 20000, 80000],
-                   help="target fluid particle counts")
+    p.add_argument("--sizes", type=int, nargs="+", default=[5000, 20000, 80000, 320000],
+                   help="target fluid particle counts of the lattice window")
+    p.add_argument("--disordered-sizes", type=int, nargs="*", default=[5000, 20000],
+                   help="sizes of the disordered window (the dam break at 0.6 s; each is run "
+                        "from the release once, timed as a whole run, to make its state)")
+    p.add_argument("--pysph-sizes", type=int, nargs="*", default=None,
+                   help="lattice sizes PySPH runs at (default: all)")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--steps", type=int, default=200, help="timed steps per run")
     p.add_argument("--warmup", type=int, default=50, help="untimed steps before them")
@@ -398,32 +480,49 @@ def main(argv: list[str] | None = None) -> int:
         else "bench.py " + " ".join(argv),
         "date": datetime.datetime.now().isoformat(timespec="seconds"),
         "machine": machine(), "pysph_version": pysph_version,
-        "settings": {"sizes": a.sizes, "threads": a.threads, "steps": a.steps,
+        "settings": {"sizes": a.sizes, "disordered_sizes": a.disordered_sizes,
+                     "threads": a.threads, "steps": a.steps,
                      "warmup": a.warmup, "repeats": a.repeats, "case": CASE,
                      "offline_cache": a.jit_cache, "pysph": not a.no_pysph},
-        "runs": [], "profiles": [],
+        "runs": [], "profiles": [], "whole_runs": [],
     }
+    windows = {"lattice": a.sizes, "disordered": a.disordered_sizes}
+    pysph_sizes = a.sizes if a.pysph_sizes is None else a.pysph_sizes
 
     def save():
-        result["summary"] = summarize(result["runs"], result["profiles"], a.sizes, a.threads)
+        result["summary"] = summarize(result["runs"], result["profiles"], windows, a.threads)
+        result["summary"]["whole_runs"] = result["whole_runs"]
         a.out.write_text(json.dumps(result, indent=1) + "\n")
 
     with open(log_path, "w") as log:
-        total = a.repeats * len(a.threads) * len(a.sizes)
+        for n in a.disordered_sizes:  # the whole runs that make the disordered states
+            t = max(a.threads)
+            print(f"[whole run] release to {T_DISORDERED:g} s, N ~ {n}, {t} thread(s)",
+                  flush=True)
+            cmd = [sys.executable, str(Path(__file__).resolve()), "_generate", "--n", str(n),
+                   "--threads", str(t)]
+            r = run_child(cmd, t, a.timeout, log)
+            if r:
+                result["whole_runs"].append(r)
+                print(f"    ours : {r['steps']} steps, "
+                      f"{r['particle_steps_per_s'] / 1e6:6.2f} M p-steps/s", flush=True)
+        total = a.repeats * len(a.threads) * sum(len(v) for v in windows.values())
         k = 0
         for rep in range(a.repeats):
             for t in a.threads:
-                for n in a.sizes:
+                for window, n in ((w, n) for w, sizes in windows.items() for n in sizes):
                     k += 1
-                    print(f"[{k}/{total}] repeat {rep + 1}, {t} thread(s), N ~ {n}", flush=True)
-                    r = run_child(ours_cmd(n, t, a.steps, a.warmup), t, a.timeout, log)
+                    print(f"[{k}/{total}] repeat {rep + 1}, {t} thread(s), {window}, N ~ {n}",
+                          flush=True)
+                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window), t, a.timeout,
+                                  log)
                     if r:
                         r["repeat"] = rep
                         result["runs"].append(r)
                         print(f"    ours : {r['n_fluid']:>7} fluid, "
                               f"{r['particle_steps_per_s'] / 1e6:6.2f} M p-steps/s, "
                               f"jit {r['jit_s']:.1f} s", flush=True)
-                    if not a.no_pysph:
+                    if not a.no_pysph and window == "lattice" and n in pysph_sizes:
                         r = run_child(pysph_cmd(n, t, a.steps, a.warmup), t, a.timeout,
                                       log)
                         if r:
@@ -435,10 +534,10 @@ def main(argv: list[str] | None = None) -> int:
                     save()
         if not a.no_profile:
             for t in a.threads:
-                for n in a.sizes:
-                    print(f"[profile] {t} thread(s), N ~ {n}", flush=True)
-                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, profile=True), t,
-                                  a.timeout, log)
+                for window, n in ((w, n) for w, sizes in windows.items() for n in sizes):
+                    print(f"[profile] {t} thread(s), {window}, N ~ {n}", flush=True)
+                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window, profile=True),
+                                  t, a.timeout, log)
                     if r:
                         result["profiles"].append(r)
                     save()

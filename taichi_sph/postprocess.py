@@ -3,6 +3,7 @@ the run directory alone, so ``taichi-sph analyze`` can remake them on any old ru
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 from .rundir import RunDir, load_summary
@@ -11,15 +12,19 @@ from .rundir import RunDir, load_summary
 def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
     """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
     an unstable run's records end early. What applies follows from summary.json: the Stokes
-    check for a flume without beach, the breaker analysis for a beach."""
+    check and the velocity field for a flume without beach, the breaker analysis for a beach,
+    the wave statistics of every wave run with gauges, and the reflection analysis where the
+    case names its gauges."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     case = _case_output(run_dir)
     if analyze and summary.get("wave") and summary.get("gauges") and not summary.get("beach"):
         from .analysis.stokes import analyze_run
+        from .analysis.velocity_field import analyze_velocity_field
         from .viz.stokes_plot import plot_stokes
 
         analyze_run(run_dir)
+        analyze_velocity_field(run_dir)
         plot_stokes(run_dir)
     if analyze and summary.get("wave") and summary.get("beach"):
         from .analysis.breaking import analyze_breaking
@@ -27,6 +32,11 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
 
         analyze_breaking(run_dir)
         breaker_figures(run_dir)
+    if analyze and summary.get("wave") and summary.get("gauges"):
+        from .analysis.wave_statistics import analyze_wave_statistics
+
+        analyze_wave_statistics(run_dir)
+        _reflection(run_dir)
     if render and case.get("render", True):
         from .viz.frames import render_run
 
@@ -38,6 +48,24 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
     from .viz.html_report import write_report
 
     write_report(run_dir)
+
+
+def _reflection(run_dir: Path) -> None:
+    """The reflection analysis and reflection.png where the case names reflection gauges; a
+    refused analysis (a singular gauge spacing, an unknown gauge) leaves its one-line reason
+    in summary.json's ``reflection.error`` instead of stopping the other outputs."""
+    from .analysis.reflection import analyze_reflection, reflection_gauges
+    from .viz.reflection_plot import plot_reflection
+
+    try:
+        block = analyze_reflection(run_dir)
+    except ValueError as err:
+        names = reflection_gauges(run_dir, load_summary(run_dir))
+        RunDir(run_dir).update_summary(reflection={"gauges": names, "error": str(err)})
+        warnings.warn(f"reflection analysis refused: {err}", stacklevel=2)
+        return
+    if block:
+        plot_reflection(run_dir)
 
 
 def _case_output(run_dir: Path) -> dict:

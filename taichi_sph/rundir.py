@@ -15,7 +15,7 @@ import tomli_w
 
 from .case.loading import read_toml
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: paddle.csv (the paddle's motion and force) beside gauges.csv
 
 
 def atomic_write(path: Path, write) -> None:
@@ -51,6 +51,7 @@ class RunDir:
         self.checkpoint = self.path / "checkpoint" / "state.npz"
         self.summary_path = self.path / "summary.json"
         self.gauges_path = self.path / "gauges.csv"
+        self.paddle_path = self.path / "paddle.csv"
 
     def create(self):
         self.snapshots.mkdir(parents=True, exist_ok=True)
@@ -113,10 +114,12 @@ class RunDir:
         return read_gauges(self.gauges_path)
 
     def truncate_gauges(self, n_rows: int):
-        """Keep the header and the first n_rows samples of gauges.csv (on resume)."""
-        if self.gauges_path.exists():
-            lines = self.gauges_path.read_text().splitlines(keepends=True)
-            self.gauges_path.write_text("".join(lines[:1 + n_rows]))
+        """Keep the header and the first n_rows samples of gauges.csv and paddle.csv (on
+        resume)."""
+        for path in (self.gauges_path, self.paddle_path):
+            if path.exists():
+                lines = path.read_text().splitlines(keepends=True)
+                path.write_text("".join(lines[:1 + n_rows]))
 
     def write_checkpoint(self, **arrays):
         atomic_write(self.checkpoint, lambda f: np.savez(f, **arrays))
@@ -127,8 +130,9 @@ class RunDir:
 
 
 class GaugeWriter:
-    """Appends the free-surface elevation eta(t) at the gauges to gauges.csv as a run goes:
-    a header ``t,<name>,...``, then one row per sample, eta in metres above still water."""
+    """Appends samples of a time series to a CSV file as a run goes: a header
+    ``t,<name>,...``, then one row per sample (gauges.csv: eta in metres above still water at
+    each gauge; paddle.csv: X [m], U [m/s], F [N/m])."""
 
     def __init__(self, path, names, append=False):
         self.path = Path(path)

@@ -53,3 +53,18 @@ def test_mass_and_volume(run_small):
     summary = run_small("still_water", "numerics.dx=0.02", "case.t_end=1.0")[1]
     assert summary["fluid_particles_lost"] == 0 and summary["mass_error"] == 0.0
     assert abs(summary["volume_error"]) < 0.005
+
+
+def test_snapshot_rows_follow_the_particles(run_small):
+    """The solver reorders particles in memory by cell every 20 steps; snapshots still list
+    each fluid particle in the row it had at t = 0. In still water no particle moves by more
+    than a small fraction of dx in 1 s (speeds stay below 1 % of sqrt(g d), test above), so
+    row i of the last snapshot is within dx/4 of row i of the first: a particle mislabelled
+    by the reordering would be at least dx away."""
+    out, summary, cfg = run_small("still_water", "numerics.dx=0.02", "case.t_end=1.0")
+    first = load_snapshot(out / summary["snapshots"][0]["file"])
+    last = load_snapshot(out / summary["snapshots"][-1]["file"])
+    fluid = first["kind"] == 0
+    assert summary["steps"] > 100  # several reorderings happened
+    shift = np.linalg.norm(last["pos"][fluid] - first["pos"][fluid], axis=1)
+    assert shift.max() < cfg["numerics"]["dx"] / 4

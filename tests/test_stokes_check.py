@@ -17,15 +17,17 @@ from taichi_sph.analysis.stokes import (
     analysis_window,
     analyze_run,
     fit_harmonics,
+    reflection_free_end,
     zero_upcrossing_waves,
 )
-from taichi_sph.rundir import RunDir, load_summary
+from taichi_sph.rundir import RunDir, load_summary, read_gauges
 from taichi_sph.viz.stokes_plot import plot_stokes
 from taichi_sph.waves.theory import (
     angular_frequency,
     group_velocity,
     stokes2_amplitudes,
     stokes2_eta,
+    third_order_wavenumber,
     wavelength,
     wavenumber,
 )
@@ -76,7 +78,8 @@ def make_run(path, gauge_x=(1.0, 2.0, 2.9), snapshot_times=(6.0, 9.6), noise=NOI
     rd.write_summary({
         "case": "synthetic", "dx": DX, "h": 1.3 * DX, "t": T_END, "t_end": T_END,
         "status": "completed", "still_water_level": D, "beach": None, "walls": [],
-        "domain": {"x_min": -0.05, "x_max": LENGTH + 0.05, "y_min": -0.05, "y_max": 0.6},
+        # a long flume: the synthetic waves are purely progressive, nothing reflects them
+        "domain": {"x_min": -0.05, "x_max": 20.0, "y_min": -0.05, "y_max": 0.6},
         "snapshots": snaps, "gauges": gauges, "wave": WAVE})
     t = np.round(np.arange(round(T_END / DT) + 1) * DT, 10)
     rng = np.random.default_rng(seed)
@@ -236,3 +239,52 @@ def test_profile_stops_at_absorber_and_beach(tmp_path):
     assert analyze_run(tmp_path)["profile"]["x_window"][1] == 2.0
     rd.update_summary(beach={"toe": 1.8, "slope": 0.1})
     assert analyze_run(tmp_path)["profile"]["x_window"][1] == 1.8
+
+
+def test_reflected_waves_end_the_window(tmp_path):
+    """Waves reflected by the damping zone at 2.5 m (the middle of the 3 T ramp leaving at
+    1.2 s, out and back at c_g = 0.655 m/s) reach a gauge at 1 m at 1.2 + 4 / c_g = 7.30 s:
+    the window ends there (to round-off), holding the whole periods before it."""
+    rd = make_run(tmp_path, gauge_x=(1.0,), snapshot_times=(9.6,), noise=0.0)
+    rd.update_summary(absorber={"start": 2.5, "end": 3.0})
+    g = analyze_run(tmp_path)["g1"]
+    t_refl = 0.5 * 3 * T + (2 * 2.5 - 1.0) / group_velocity(T, D)
+    assert reflection_free_end(1.0, load_summary(tmp_path)) == pytest.approx(t_refl, abs=1e-12)
+    assert g["t_window"][1] == pytest.approx(t_refl, abs=1e-12) and g["n_waves"] == 2
+
+
+def test_paddle_power(tmp_path):
+    """A paddle moving with U = U0 cos(sigma t) under a force F = F0 + F1 cos(sigma t - psi)
+    does the mean work F1 U0 cos(psi) / 2 per unit time; over whole periods the trapezoidal
+    mean of F U samples every 0.01 s (T/80) is exact to the sampling error of a smooth
+    periodic integrand, far below the 1e-6 relative tolerance. The efficiency is that power
+    over the energy flux rho g H^2 c_g / 8 of the target wave."""
+    make_run(tmp_path, gauge_x=(1.0,), snapshot_times=(9.6,), noise=0.0)
+    t = np.round(np.arange(round(T_END / DT) + 1) * DT, 10)
+    U0, F0, F1, psi = 0.12, 784.8, 60.0, 0.4
+    U, F = U0 * np.cos(SIGMA * t), F0 + F1 * np.cos(SIGMA * t - psi)
+    np.savetxt(tmp_path / "paddle.csv", np.column_stack([t, 0.02 * np.sin(SIGMA * t), U, F]),
+               fmt="%.17g", delimiter=",", header="t,X,U,F", comments="")
+    res = analyze_run(tmp_path)["paddle"]
+    assert res["mean_power"] == pytest.approx(F1 * U0 * np.cos(psi) / 2, rel=1e-6)
+    flux = 1000.0 * 9.81 * H**2 * group_velocity(T, D) / 8
+    assert res["efficiency"] == pytest.approx(res["mean_power"] / flux, rel=1e-12)
+    assert res["n_periods"] >= 2
+
+
+def test_phase_trend_against_third_order(tmp_path):
+    """Gauges recording one wave whose phase leads linear theory by 0.2 rad per metre give a
+    measured lead of 0.2 rad/m (a least-squares slope through exact phases: to round-off, and
+    to the fit's 4e-4 rad phase noise with the gauge noise: 1e-3 rad/m over 1 m spacing),
+    reported beside the third-order Stokes lead k - k3(H) for the measured height."""
+    lead = 0.2
+    rd = make_run(tmp_path, gauge_x=(1.0, 1.5, 2.0), snapshot_times=(9.6,))
+    t, names, eta = read_gauges(rd.gauges_path)
+    cols = [synthetic_eta(x, t + lead * x / SIGMA) for x in (1.0, 1.5, 2.0)]
+    np.savetxt(rd.gauges_path, np.column_stack([t] + cols), fmt="%.6f", delimiter=",",
+               header="t," + ",".join(names), comments="")
+    trend = analyze_run(tmp_path)["phase_trend"]
+    assert trend["lead_per_m"] == pytest.approx(lead, abs=1e-3)
+    H_mean = trend["H_mean"]
+    assert trend["lead_per_m_third_order"] == pytest.approx(
+        wavenumber(T, D) - third_order_wavenumber(H_mean, T, D), rel=1e-12)

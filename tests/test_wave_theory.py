@@ -265,3 +265,20 @@ def test_evanescent_mode_root():
         assert 0.5 * math.pi < y < math.pi
         sigma = 2.0 * math.pi / T
         assert abs(sigma ** 2 + wt.G * k1 * math.tan(y)) / sigma ** 2 < 1e-12
+
+
+def test_third_order_wavenumber_limits():
+    """The third-order wavenumber tends to the linear one as H -> 0 (to the bisection's
+    round-off, 1e-9 relative), and in deep water (kd = 25) it solves sigma^2 = g k (1 + k^2 a^2),
+    the deep-water limit alpha -> 1 of the third-order relation, found here independently by
+    Newton iteration (agreement 1e-9 relative)."""
+    T, d = 0.8, 0.4
+    assert wt.third_order_wavenumber(1e-7, T, d) == pytest.approx(wt.wavenumber(T, d), rel=1e-9)
+    a, d_deep = 0.02, 10.0
+    sigma2 = wt.angular_frequency(T) ** 2
+    k = sigma2 / wt.G
+    for _ in range(50):
+        f = wt.G * k * (1 + (k * a) ** 2) - sigma2
+        k -= f / (wt.G * (1 + 3 * (k * a) ** 2))
+    assert wt.third_order_wavenumber(2 * a, T, d_deep) == pytest.approx(k, rel=1e-9)
+    assert wt.third_order_wavenumber(0.08, T, d) < wt.wavenumber(T, d)

@@ -15,12 +15,16 @@ Window rule (which part of a gauge record holds developed waves). At a gauge at 
           + x / c_g             travel time of the wave-train front at the linear group
                                 velocity at depth d (wave_theory.group_velocity)
           + 2 T                 transients of the front
-    end   = the last gauge sample time,
+    end   = the last gauge sample time, or the arrival of reflected waves if earlier:
+
+        t_reflected(x) = ramp_periods T / 2 + (2 x_r - x) / c_g
+
+    the middle of the ramp (waves of half the height) leaves the paddle, reaches the first
+    reflector x_r (the damping zone's start, the beach toe or the end wall, whichever is
+    nearest) and comes back to x, all at c_g (``reflection_free_end``),
 
 then trimmed to a whole number n of periods, keeping the last ones: t0 = end - n T with
-n = floor((end - start) / T). A gauge with n < 2 is reported as "window too short". Waves
-reflected from the far end are not excluded: the check is meant for the flume without a beach,
-whose damping zone absorbs them.
+n = floor((end - start) / T). A gauge with n < 2 is reported as "window too short".
 
 Phase convention (docs/references.md 1.2). The paddle motion X(t) = (S/2) sin(sigma t) makes
 
@@ -66,6 +70,7 @@ from ..waves.theory import (
     group_velocity,
     stokes2_amplitudes,
     stokes2_eta,
+    third_order_wavenumber,
     wavenumber,
 )
 from .surface import free_surface
@@ -80,6 +85,9 @@ MIN_PERIODS = 2
 HYSTERESIS = 0.1
 #: Start of the spatial-profile comparison in water depths from the paddle (docs/references.md 1.5).
 PROFILE_START_DEPTHS = 2.0
+#: Gauges closer to the paddle than this many depths still see its evanescent modes (their
+#: amplitude is 1e-2 of the paddle's at 2 d, 1e-3 at 3 d; docs/references.md 1.5).
+EVANESCENT_DEPTHS = 2.5
 
 
 def wrap_phase(phi):
@@ -88,19 +96,43 @@ def wrap_phase(phi):
     return math.pi if w == -math.pi else w
 
 
-def analysis_window(x, wave, t_last):
-    """Window of developed waves at a gauge at x [m]: (t0, t1, n_periods).
-
-    wave: summary.json's ``wave`` (uses T, d, ramp_periods). t_last: last gauge sample time
-    [s]. start = ramp_periods T + x / c_g + 2 T; t1 = t_last; n = floor((t1 - start) / T)
-    whole periods (0 if start > t1), t0 = t1 - n T (module docstring).
-    """
+def developed_start(x, wave) -> float:
+    """When developed waves reach x [m]: ramp_periods T + x / c_g + 2 T (module docstring).
+    wave: summary.json's ``wave`` (uses T, d, ramp_periods)."""
     T, d = float(wave["T"]), float(wave["d"])
     if "ramp_periods" not in wave:
         raise KeyError("summary.json wave has no 'ramp_periods': cannot place the window")
-    start = float(wave["ramp_periods"]) * T + float(x) / group_velocity(T, d) \
-        + TRANSIENT_PERIODS * T
-    t1 = float(t_last)
+    return (float(wave["ramp_periods"]) + TRANSIENT_PERIODS) * T \
+        + float(x) / group_velocity(T, d)
+
+
+def reflection_free_end(x, summary) -> float:
+    """When waves reflected by the nearest reflector (damping zone, beach toe or end wall)
+    come back to x [m] (module docstring); inf if the summary names none."""
+    wave = summary["wave"]
+    T, d = float(wave["T"]), float(wave["d"])
+    reflectors = [(summary.get("absorber") or {}).get("start"),
+                  (summary.get("beach") or {}).get("toe"),
+                  (summary.get("domain") or {}).get("x_max")]
+    reflectors = [float(r) for r in reflectors if r]
+    if not reflectors:
+        return math.inf
+    x_r = min(reflectors)
+    return 0.5 * float(wave.get("ramp_periods", 0.0)) * T \
+        + (2 * x_r - float(x)) / group_velocity(T, d)
+
+
+def analysis_window(x, wave, t_last, t_stop=math.inf):
+    """Window of developed waves at a gauge at x [m]: (t0, t1, n_periods).
+
+    wave: summary.json's ``wave`` (uses T, d, ramp_periods). t_last: last gauge sample time
+    [s]; t_stop: when reflected waves arrive (``reflection_free_end``). t1 = min(t_last,
+    t_stop); n = floor((t1 - developed_start) / T) whole periods (0 if it starts after t1),
+    t0 = t1 - n T (module docstring).
+    """
+    T = float(wave["T"])
+    start = developed_start(x, wave)
+    t1 = min(float(t_last), float(t_stop))
     n = max(0, math.floor((t1 - start) / T + 1e-9))
     return t1 - n * T, t1, n
 
@@ -144,14 +176,23 @@ def zero_upcrossing_waves(t, eta, threshold=0.0):
     returned (the parts before the first and after the last up-crossing are dropped). Also
     usable along x at one time (then the "periods" are wavelengths).
     """
+    crests, troughs, periods = zero_upcrossing_extremes(t, eta, threshold)
+    return crests - troughs, periods
+
+
+def zero_upcrossing_extremes(t, eta, threshold=0.0):
+    """Crest and trough of each zero up-crossing wave of eta(t): (crests [m], troughs [m],
+    periods [s]) arrays, the waves as in :func:`zero_upcrossing_waves` (crest = max, trough =
+    min of the samples between two up-crossings; height = crest - trough)."""
     t = np.asarray(t, float)
     eta = np.asarray(eta, float)
     tc = _upcrossings(t, eta, threshold)
-    heights = []
+    crests, troughs = [], []
     for a, b in zip(tc[:-1], tc[1:]):
         seg = eta[(t >= a) & (t <= b)]
-        heights.append(seg.max() - seg.min() if len(seg) else np.nan)
-    return np.array(heights), np.diff(tc)
+        crests.append(seg.max() if len(seg) else np.nan)
+        troughs.append(seg.min() if len(seg) else np.nan)
+    return np.array(crests, float), np.array(troughs, float), np.diff(tc)
 
 
 def _num(v):
@@ -160,11 +201,12 @@ def _num(v):
     return v if math.isfinite(v) else None
 
 
-def _gauge_result(x, t, eta, wave, t_last):
+def _gauge_result(x, t, eta, summary, t_last):
     """The stokes entry of one gauge."""
+    wave = summary["wave"]
     T, d, H = float(wave["T"]), float(wave["d"]), float(wave["H"])
     sigma, k = angular_frequency(T), wavenumber(T, d)
-    t0, t1, n = analysis_window(x, wave, t_last)
+    t0, t1, n = analysis_window(x, wave, t_last, reflection_free_end(x, summary))
     if n < MIN_PERIODS:
         return {"x": x, "note": "window too short"}
     inside = (t >= t0 - 1e-6 * T) & (t <= t1 + 1e-6 * T)
@@ -264,9 +306,54 @@ def analyze_run(run_dir) -> dict:
             stokes[name] = {"x": x, "note": "not in gauges.csv"}
             continue
         e = eta[:, column[name]]
-        stokes[name] = res = _gauge_result(x, t, e, wave, t_last)
+        stokes[name] = res = _gauge_result(x, t, e, summary, t_last)
         if "n_waves" in res:
             windows.append(res["t_window"])
+            if x < EVANESCENT_DEPTHS * float(wave["d"]):
+                res["near_paddle"] = True  # the paddle's evanescent modes are still there
     stokes["profile"] = _profile(run_dir, summary, windows)
+    stokes["phase_trend"] = _phase_trend(stokes, wave)
+    if (run_dir / "paddle.csv").exists():
+        stokes["paddle"] = _paddle_power(run_dir, summary, stokes)
     RunDir(run_dir).update_summary(stokes=stokes)
     return stokes
+
+
+def _phase_trend(stokes: dict, wave: dict) -> dict:
+    """The measured phase lead per metre (a least-squares slope of -phase_lag over the gauges
+    past the evanescent zone) against the third-order amplitude dispersion k - k3(H), H the
+    mean measured height there."""
+    T, d = float(wave["T"]), float(wave["d"])
+    rows = [r for r in stokes.values() if isinstance(r, dict) and "n_waves" in r
+            and not r.get("near_paddle") and r.get("H_measured")]
+    if len(rows) < 2:
+        return {"note": "fewer than two gauges past the evanescent zone"}
+    x = np.array([r["x"] for r in rows])
+    lead = -np.unwrap([r["phase_lag_rad"] for r in rows])
+    H = float(np.mean([r["H_measured"] for r in rows]))
+    return {"gauges_x": x.tolist(), "lead_per_m": float(np.polyfit(x, lead, 1)[0]),
+            "lead_per_m_third_order": wavenumber(T, d) - third_order_wavenumber(H, T, d),
+            "H_mean": H}
+
+
+def _paddle_power(run_dir: Path, summary: dict, stokes: dict) -> dict:
+    """The paddle's mean power (F U over whole periods of developed, unreflected motion)
+    against the energy flux E c_g = rho g H^2 c_g / 8 of the target wave and of the waves
+    measured at each gauge past the evanescent zone: generation and propagation losses."""
+    wave = summary["wave"]
+    T, d, H = float(wave["T"]), float(wave["d"]), float(wave["H"])
+    rho, g = float(summary.get("rho0", 1000.0)), float(summary.get("g", 9.81))
+    t, _, rec = read_gauges(run_dir / "paddle.csv")
+    t0, t1, n = analysis_window(0.0, wave, float(t[-1]), reflection_free_end(0.0, summary))
+    if n < MIN_PERIODS:
+        return {"note": "window too short"}
+    sel = (t >= t0 - 1e-6 * T) & (t <= t1 + 1e-6 * T)
+    power = float(np.trapezoid(rec[sel, 1] * rec[sel, 2], t[sel]) / (t[sel][-1] - t[sel][0]))
+    cg = group_velocity(T, d)
+    flux = rho * g * H**2 * cg / 8.0
+    gauges = {name: rho * g * r["H_measured"] ** 2 * cg / 8.0 / power
+              for name, r in stokes.items() if isinstance(r, dict) and r.get("H_measured")
+              and not r.get("near_paddle")}
+    return {"t_window": [t0, t1], "n_periods": n, "mean_power": power,
+            "energy_flux_target": flux, "efficiency": power / flux,
+            "measured_flux_over_power": gauges}

@@ -80,3 +80,25 @@ def fluid_fraction(pos, dx, h, xs, ys):
             phi = dx * dx * np.bincount(pairs.row, weights=cubic_spline(pairs.data, h),
                                         minlength=len(phi))
     return phi.reshape(len(ys), len(xs))
+
+
+def wall_force(pos, p, dx, h, x_wall, *, dy=None):
+    """Horizontal pressure force per metre of span [N/m] on a vertical wall at x = x_wall with
+    the fluid on its +x side: F = integral of p(x_wall, y) dy up the wetted wall, the pressure
+    at points dy (dx/2) apart interpolated from the fluid particles within 2h by a Shepard
+    (normalised) kernel sum, which extrapolates across the wall's one-sided support. A point
+    counts as wetted where the fluid fraction there is at least 1/4 (half the value at a flat
+    wall, as 1/2 of the free surface is half the bulk's 1)."""
+    pos, p = np.asarray(pos, float), np.asarray(p, float)
+    R = KAPPA * h
+    near = (pos[:, 0] >= x_wall - R) & (pos[:, 0] <= x_wall + R)
+    q, pq = pos[near], p[near]
+    if len(q) == 0:
+        return 0.0
+    dy = 0.5 * dx if dy is None else dy
+    ys = np.arange(0.5 * dy, q[:, 1].max() + R, dy)
+    w = cubic_spline(np.hypot(x_wall - q[None, :, 0], ys[:, None] - q[None, :, 1]), h)
+    phi = dx * dx * w.sum(axis=1)
+    wet = phi >= 0.25
+    p_wall = (w * pq[None, :]).sum(axis=1) / np.where(wet, w.sum(axis=1), 1.0)
+    return float(np.sum(p_wall[wet]) * dy)

@@ -12,7 +12,27 @@ def _fail(field: str, value, limit: str):
     raise CaseError(f"field '{field}' = {value:g}: {limit}")
 
 
+def check_reflection_gauges(cfg: dict) -> None:
+    """reflection.gauges names existing gauges (g1, g2, ... in the order of gauges.x), each
+    once, at least two of them (or none: no reflection analysis)."""
+    names = cfg.get("reflection", {}).get("gauges") or []
+    if not names:
+        return
+    known = [f"g{i + 1}" for i in range(len(cfg["gauges"]["x"]))]
+    field = f"field 'reflection.gauges' = {names!r}"
+    for name in names:
+        if name not in known:
+            raise CaseError(f"{field}: no gauge '{name}' (gauges.x defines "
+                            f"{', '.join(known) or 'none'})")
+    if len(set(names)) < len(names):
+        raise CaseError(f"{field}: a gauge is named twice")
+    if len(names) < 2:
+        raise CaseError(f"{field}: at least two gauges are needed to separate incident and "
+                        f"reflected waves")
+
+
 def check_physics(cfg: dict) -> None:
+    check_reflection_gauges(cfg)
     geo, num, kind = cfg["geometry"], cfg["numerics"], cfg["case"]["geometry"]
     dx = num["dx"]
     if kind == "dambreak":

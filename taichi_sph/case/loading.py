@@ -70,14 +70,24 @@ def apply_override(cfg: dict, assignment: str) -> None:
     cfg.setdefault(section, {})[key] = _parse_value(text.strip())
 
 
+def _check_list(field: str, value, key: Key) -> list:
+    """A list key's value: a list of numbers (as floats) or, for items=str, of strings."""
+    if key.items is str:
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise CaseError(f"field '{field}' = {value!r}: must be a list of names "
+                            f"(strings, e.g. [\"g1\", \"g2\"])")
+        return list(value)
+    if not isinstance(value, list) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        raise CaseError(f"field '{field}' = {value!r}: must be a list of numbers")
+    return [float(v) for v in value]
+
+
 def _check_type(field: str, value, key: Key):
     if key.type is float and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
     if key.type is list:
-        if not isinstance(value, list) or not all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-            raise CaseError(f"field '{field}' = {value!r}: must be a list of numbers")
-        return [float(v) for v in value]
+        return _check_list(field, value, key)
     if not isinstance(value, key.type) or (key.type is not bool and isinstance(value, bool)):
         raise CaseError(f"field '{field}' = {value!r}: must be of type {key.type.__name__}")
     if key.type in (float, int):

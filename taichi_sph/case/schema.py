@@ -25,6 +25,8 @@ class Key:
     choices: tuple = ()
     lo: float | None = None
     hi: float | None = None
+    #: for type list: the type of its elements (float: numbers, str: names)
+    items: type = float
 
 
 SCHEMA: dict[str, dict[str, Key]] = {
@@ -54,7 +56,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "numerics": {
         "dx": Key(float, 0.01, "initial particle spacing", "m", positive=True),
-        "h_over_dx": Key(float, 1.3, "smoothing length h / dx", lo=1.0, hi=2.0),
+        "kernel": Key(str, "cubic", "smoothing kernel: the paper's cubic spline or Wendland C2",
+                      choices=("cubic", "wendland")),
+        "h_over_dx": Key(float, 1.3, "smoothing length h / dx", lo=1.0, hi=2.5),
         "c0_factor": Key(float, 10.0, "artificial sound speed c0 = factor x u_ref", lo=5.0),
         "u_ref": Key(float, 0.0, "reference (largest expected) speed; 0 = from the geometry",
                      "m/s", lo=0.0),
@@ -67,6 +71,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "ghost_pressure": Key(str, "hydrostatic", "ghost pressure: the fluid particle's own "
                               "('copy', as the paper) or plus the hydrostatic difference",
                               choices=("hydrostatic", "copy")),
+        "shifting": Key(str, "none", "particle shifting (Lind et al. 2012), against disorder",
+                        choices=("none", "fickian")),
+        "shifting_A": Key(float, 2.0, "shifting coefficient A of D = A h |u| dt (Skillen 2013)",
+                          lo=0.0, hi=6.0),
         "cfl": Key(float, 0.2, "Courant number of the time-step rule", lo=0.01, hi=0.5),
         "precision": Key(str, "f32", "floating-point precision of the particle fields",
                          choices=("f32", "f64")),
@@ -99,6 +107,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
     "gauges": {
         "x": Key(list, [], "gauge positions, metres from the paddle's rest position", "m"),
         "every": Key(float, 0.01, "gauge sampling interval", "s", positive=True),
+    },
+    "reflection": {
+        "gauges": Key(list, [], "gauges whose records separate incident and reflected waves "
+                      "(names g1, g2, ... in the order of gauges.x; at least two; empty = no "
+                      "reflection analysis)", items=str),
     },
     "output": {
         "render": Key(bool, True, "render frames and a GIF after the run"),

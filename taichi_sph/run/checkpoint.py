@@ -30,11 +30,7 @@ class StopFlag:
 
 
 def write_checkpoint(rd: RunDir, solver, summary: dict, counters: dict):
-    nf = solver.ps.n_fluid
-    rd.write_checkpoint(x=solver.ps.x.to_numpy()[:nf], u=solver.ps.u.to_numpy()[:nf],
-                        rho=solver.ps.rho.to_numpy()[:nf], t=np.float64(solver.t),
-                        dt=np.float64(solver.dt), steps=np.int64(solver.steps),
-                        snapshot=np.int64(counters["snapshot"]),
+    rd.write_checkpoint(**solver.checkpoint(), snapshot=np.int64(counters["snapshot"]),
                         gauge=np.int64(counters["gauge"]),
                         wall_seconds=np.float64(counters["wall_seconds"]))
     rd.write_summary(summary | {"steps": solver.steps, "t": solver.t})
@@ -44,8 +40,7 @@ def restore(rd: RunDir, solver) -> tuple[dict, dict]:
     """Put the solver back at the checkpoint; drop outputs written after it. Returns the
     summary and the output counters to go on with."""
     ck = rd.read_checkpoint()
-    solver.restore(ck["x"], ck["u"], ck["rho"], float(ck["t"]), float(ck["dt"]),
-                   int(ck["steps"]))
+    solver.restore(ck)
     counters = {"snapshot": int(ck["snapshot"]), "gauge": int(ck["gauge"]),
                 "wall_seconds": float(ck["wall_seconds"])}
     summary = rd.read_summary()

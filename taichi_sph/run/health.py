@@ -4,10 +4,13 @@ message that names the check, the particle, where and when."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 HEALTH_EVERY = 20  # steps between health checks
 DENSITY_RANGE = (0.7, 1.3)  # rho / rho0 allowed, as DualSPHysics' RhopOut limits
+CLUMPING = 3.0  # neighbours above this many times the initial lattice's: particles clump
 
 
 def lost_particles(x: np.ndarray, domain) -> np.ndarray:
@@ -17,12 +20,11 @@ def lost_particles(x: np.ndarray, domain) -> np.ndarray:
 
 
 def health(solver, t: float) -> str | None:
-    """None if the fluid is healthy, else what failed, where and when."""
-    st = solver.ps
-    nf = st.n_fluid
-    x = st.x.to_numpy()[:nf]
-    u = st.u.to_numpy()[:nf]
-    rho = st.rho.to_numpy()[:nf]
+    """None if the fluid is healthy, else what failed, where and when (particles by their
+    number in the run's first snapshot)."""
+    ps = solver.ps
+    f = ps.fluid_arrays(x=ps.x, u=ps.u, rho=ps.rho)
+    x, u, rho = f["x"], f["u"], f["rho"]
     bad = ~(np.isfinite(x).all(1) & np.isfinite(u).all(1) & np.isfinite(rho))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -38,10 +40,11 @@ def health(solver, t: float) -> str | None:
         i = int(np.flatnonzero(lost)[0])
         return (f"{int(lost.sum())} fluid particle(s) left the domain by t = {t:.4f} s "
                 f"(particle {i} at x = {x[i].round(4).tolist()})")
-    most = solver.grid.most_neighbours[None]
-    if most > solver.grid.max_neighbours:
-        return (f"a fluid particle had {most} neighbours (room for "
-                f"{solver.grid.max_neighbours}) at t = {t:.4f} s: particles are clumping")
+    most = solver.most_neighbours[None]
+    limit = int(CLUMPING * math.pi * (2.0 * solver.h / solver.dx) ** 2)  # 64 at h = 1.3 dx
+    if most > limit:
+        return (f"a fluid particle had {most} neighbours (at most {limit} are healthy at "
+                f"h/dx = {solver.h / solver.dx:g}) at t = {t:.4f} s: particles are clumping")
     i = solver.walls.first_crossing()
     if i >= 0:
         return (f"fluid particle {i} crossed a wall by t = {t:.4f} s, at x = "

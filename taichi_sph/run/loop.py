@@ -7,13 +7,14 @@ an interval and on Ctrl-C or SIGTERM, and can resume from that checkpoint bit fo
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from ..analysis.surface import free_surface
+from ..analysis.surface import free_surface, wall_force
 from ..case import geometry
 from ..case.wave import wave_info, wavemaker
 from ..rundir import GaugeWriter, RunDir
@@ -35,7 +36,7 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
     solver = Solver(setup, cfg, motion)
     c, out_cfg = cfg["case"], cfg["output"]
     names = [f"g{i + 1}" for i in range(len(cfg["gauges"]["x"]))]
-    fluid_mass0 = float(solver.ps.m.to_numpy()[:solver.ps.n_fluid].sum())
+    fluid_mass0 = math.fsum(solver.ps.m.to_numpy()[:solver.ps.n_fluid])  # exact, any order
     if resume and rd.checkpoint.exists():
         summary, counters = restore(rd, solver)
     else:
@@ -44,10 +45,10 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
         summary = _initial_summary(cfg, setup, solver, motion, names)
         counters = {"snapshot": 0, "gauge": 0, "wall_seconds": 0.0}
         rd.write_summary(summary)
-    gauges = None
-    if names:
-        gauges = GaugeWriter(rd.gauges_path, names, append=counters["gauge"] > 0)
-        gauge_x = np.asarray(cfg["gauges"]["x"])
+    gauges = None  # the gauges' records, and the paddle's (its motion and force)
+    if names or motion is not None:
+        gauges = Recorder(rd, names, cfg["gauges"]["x"], setup, solver, motion,
+                          append=counters["gauge"] > 0)
     every_snap, every_gauge = c["snapshot_every"], cfg["gauges"]["every"]
     next_checkpoint = solver.t + out_cfg["checkpoint_every"]
     bar = Progress(c["t_end"], solver.t, enabled=progress)
@@ -64,9 +65,7 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
                 t_snap = counters["snapshot"] * every_snap
             t_gauge = counters["gauge"] * every_gauge
             if gauges and solver.t >= t_gauge - 1e-9 * every_gauge:
-                x = solver.ps.x.to_numpy()[:solver.ps.n_fluid]
-                gauges.write(solver.t, free_surface(x, solver.dx, gauge_x, h=solver.h)
-                             - setup.still_water_level)
+                gauges.sample(solver.t)
                 counters["gauge"] += 1
                 t_gauge = counters["gauge"] * every_gauge
             if solver.t >= c["t_end"] - 1e-9 * every_snap:
@@ -103,17 +102,15 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
                     break
     bar.close()
     write_checkpoint(rd, solver, summary, counters)
-    x = solver.ps.x.to_numpy()[:solver.ps.n_fluid]
+    ps = solver.ps
+    x, m, rho = (f.to_numpy()[:ps.n_fluid] for f in (ps.x, ps.m, ps.rho))
     lost = lost_particles(x, setup.domain)
-    m = solver.ps.m.to_numpy()[:solver.ps.n_fluid]
-    rho = solver.ps.rho.to_numpy()[:solver.ps.n_fluid]
     summary.update({
         "steps": solver.steps, "t": solver.t, "wall_seconds": counters["wall_seconds"],
         "particle_steps_per_second": solver.ps.n_fluid * solver.steps
         / max(counters["wall_seconds"], 1e-9),
-        "mass_error": float(m[~lost].sum()) / fluid_mass0 - 1.0,
-        "volume_error": float((m / rho).sum() / (m / solver.hydrostatic_density(
-            setup.fluid_pos)).sum() - 1.0),
+        "mass_error": math.fsum(m[~lost]) / fluid_mass0 - 1.0,
+        "volume_error": float((m / rho).sum() / (ps.n_fluid * solver.dx**2) - 1.0),
         "fluid_particles_lost": int(lost.sum()), "status": status})
     if message:
         summary["message"] = message
@@ -145,6 +142,28 @@ def _initial_summary(cfg, setup, solver, motion, names) -> dict:
         "wave": wave_info(cfg, motion),
         "snapshots": [],
     }
+
+
+class Recorder:
+    """Samples the free-surface elevation at the gauges into gauges.csv and the paddle's
+    displacement X, velocity U and pressure force F (per metre of span) into paddle.csv."""
+
+    def __init__(self, rd: RunDir, names, gauge_x, setup, solver, motion, append: bool):
+        self.solver, self.motion, self.swl = solver, motion, setup.still_water_level
+        self.gauge_x = np.asarray(gauge_x)
+        self.gauges = GaugeWriter(rd.gauges_path, names, append) if names else None
+        self.paddle = GaugeWriter(rd.paddle_path, ["X", "U", "F"], append) if motion else None
+
+    def sample(self, t: float):
+        s = self.solver
+        ps = s.ps
+        x = ps.x.to_numpy()[:ps.n_fluid]  # (any order will do)
+        if self.gauges:
+            self.gauges.write(t, free_surface(x, s.dx, self.gauge_x, h=s.h) - self.swl)
+        if self.paddle:
+            X = float(self.motion.position(t))
+            F = wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)
+            self.paddle.write(t, (X, float(self.motion.velocity(t)), F))
 
 
 def default_out(cfg: dict) -> Path:

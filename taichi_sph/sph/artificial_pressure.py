@@ -22,7 +22,7 @@ def R(P):
 
 
 @ti.func
-def artificial_pressure(P_i, P_j, W_ij, W_dx):
-    """(R_i + R_j) (W_ij / W(dx))^4."""
-    f = W_ij / W_dx
+def artificial_pressure(P_i, P_j, W_ij, W_dx: ti.template()):
+    """(R_i + R_j) (W_ij / W(dx))^4; W_dx is a compile-time constant."""
+    f = W_ij * (1.0 / W_dx)
     return (R(P_i) + R(P_j)) * (f * f) * (f * f)

@@ -20,6 +20,11 @@ measurements behind both choices). The paper gives the ghost the fluid particle'
 points, p_g = p_i + rho_i (g - a_wall) . (x_g - x_i) (Adami et al. 2012), so that still water
 is in equilibrium next to the bed. Walls are segments of any orientation; the paddle is a wall
 whose segments move with the wavemaker, not a special case of the force loop.
+
+The ghosts of a step are made in one kernel at its start and packed after the boundary
+particles in the order of their fluid particles (a serial prefix sum over the fluid places
+them, so the packing is the same on every run); ``ghost_state`` then gives them the density
+and pressure of their fluid particle, before each pass that needs them.
 """
 
 import numpy as np
@@ -50,98 +55,114 @@ class Walls:
         self.h, self.rho0, self.B, self.g = h, rho0, B, g
         self.hydrostatic, self.no_slip = hydrostatic_ghosts, no_slip
         vec = ti.types.vector(2, real)
-        self.a = ti.field(vec, self.n_seg)
-        self.b = ti.field(vec, self.n_seg)
-        self.group = ti.field(ti.i32, self.n_seg)
-        self.moving = ti.field(ti.i32, self.n_seg)
         real_np = np.float32 if real == ti.f32 else np.float64
+        t = (seg_b - seg_a) / np.linalg.norm(seg_b - seg_a, axis=1)[:, None]
+        self.a = ti.field(vec, self.n_seg)       # start point at rest
+        self.t = ti.field(vec, self.n_seg)       # unit tangent
+        self.length = ti.field(real, self.n_seg)
+        self.moving = ti.field(ti.i32, self.n_seg)
         self.a.from_numpy(seg_a.astype(real_np))
-        self.b.from_numpy(seg_b.astype(real_np))
-        self.group.from_numpy(seg_group)
+        self.t.from_numpy(t.astype(real_np))
+        self.length.from_numpy(np.linalg.norm(seg_b - seg_a, axis=1).astype(real_np))
         self.moving.from_numpy(seg_moving)
-        n_slots = ps.n_fluid * self.n_groups
-        self.ghost_seg = ti.field(ti.i32, n_slots)  # segment each ghost is mirrored across
-        self.u_noslip = ti.field(vec, n_slots if no_slip else 1)  # for the viscous term
-        self.paddle_x = ti.field(real, ())  # paddle displacement X0(t) [m]
-        self.paddle_u = ti.field(real, ())  # paddle velocity [m/s]
-        self.paddle_a = ti.field(real, ())  # paddle acceleration [m/s^2]
-
-    def set_paddle(self, x: float, u: float, a: float):
-        self.paddle_x[None], self.paddle_u[None], self.paddle_a[None] = x, u, a
+        # the segments of group g are [first_seg[g], first_seg[g + 1]) (walls come in order)
+        assert np.all(np.diff(seg_group) >= 0)
+        self.first_seg = ti.field(ti.i32, self.n_groups + 1)
+        self.first_seg.from_numpy(np.searchsorted(seg_group, np.arange(self.n_groups + 1))
+                                  .astype(np.int32))
+        nf = ps.n_fluid
+        self.mirror = ti.field(ti.i32, (nf, self.n_groups))  # segment fluid i is mirrored across
+        self.first_ghost = ti.field(ti.i32, nf + 1)         # where fluid i's ghosts start
+        self.ghost_of = ti.field(ti.i32, ps.max_ghosts)     # the fluid particle of each ghost
+        self.ghost_seg = ti.field(ti.i32, ps.max_ghosts)    # the segment it is mirrored across
+        self.u_noslip = ti.field(vec, ps.max_ghosts if no_slip else 1)  # for the viscous term
+        self.paddle_x = ti.field(real, ())  # paddle displacement X0(t) [m] at this step
 
     @ti.func
     def segment(self, s):
-        """End points of segment s at the current time, unit tangent and fluid-side normal."""
-        shift = ti.Vector([self.paddle_x[None] * self.moving[s], 0.0])
-        a, b = self.a[s] + shift, self.b[s] + shift
-        t = (b - a).normalized()
-        return a, b, t, ti.Vector([-t[1], t[0]])
+        """Start point of segment s at the current time, unit tangent and fluid-side normal."""
+        t = self.t[s]
+        return self.a[s] + ti.Vector([self.paddle_x[None] * self.moving[s], 0.0]), t, \
+            ti.Vector([-t[1], t[0]])
 
     @ti.func
     def nearest(self, x, g):
-        """Nearest segment of wall group g to x: (index, distance, signed normal distance,
-        projection inside the segment)."""
-        best, dist, d_n, inside = -1, 1e30, 0.0, 0
-        for s in range(self.n_seg):
-            if self.group[s] == g:
-                a, b, t, n = self.segment(s)
-                length = (b - a).norm()
-                proj = (x - a).dot(t)
-                d = (x - a - ti.math.clamp(proj, 0.0, length) * t).norm()
-                if d < dist:
-                    best, dist, d_n, inside = s, d, (x - a).dot(n), 0.0 <= proj <= length
-        return best, dist, d_n, inside
+        """Nearest segment of wall group g to x: (index, signed normal distance, projection
+        inside the segment)."""
+        best, dist2, d_n, inside = -1, 1e30, 0.0, 0
+        for s in range(self.first_seg[g], self.first_seg[g + 1]):
+            a, t, n = self.segment(s)
+            proj = (x - a).dot(t)
+            d2 = (x - a - ti.math.clamp(proj, 0.0, self.length[s]) * t).norm_sqr()
+            if d2 < dist2:
+                best, dist2, d_n, inside = s, d2, (x - a).dot(n), 0.0 <= proj <= self.length[s]
+        return best, d_n, inside
 
     @ti.kernel
-    def move_paddle(self):
-        """Boundary particles of the paddle follow X0(t)."""
+    def make_ghosts(self, X: float, U: float, A: float):
+        """Move the paddle to X (velocity U, acceleration A), then mirror every fluid particle
+        within 2h of a wall group across that group's nearest segment (paper Fig. 1)."""
         ps = self.ps
-        for k in range(ps.n_boundary):
+        self.paddle_x[None] = X
+        for k in range(ps.n_boundary):  # the paddle's boundary particles follow X0(t)
             i = ps.n_fluid + k
             if ps.kind[i] == Kind.PADDLE:
-                ps.x[i] = ps.x_rest[k] + ti.Vector([self.paddle_x[None], 0.0])
-                ps.u[i] = ti.Vector([self.paddle_u[None], 0.0])
+                ps.x[i] = ps.x_rest[k] + ti.Vector([X, 0.0])
+                ps.u[i] = ti.Vector([U, 0.0])
+        for i in range(ps.n_fluid):  # which walls mirror particle i
+            for g in range(self.n_groups):
+                s, d_n, inside = self.nearest(ps.x[i], g)
+                self.mirror[i, g] = s if inside and 0.0 < d_n < 2.0 * self.h else -1
+        ti.loop_config(serialize=True)
+        for i in range(ps.n_fluid):  # where their ghosts go
+            count = 0
+            for g in range(self.n_groups):
+                if self.mirror[i, g] >= 0:
+                    count += 1
+            self.first_ghost[i + 1] = self.first_ghost[i] + count
+        ps.n_ghost[None] = self.first_ghost[ps.n_fluid]
+        for i in range(ps.n_fluid):
+            slot = self.first_ghost[i]
+            for g in range(self.n_groups):
+                s = self.mirror[i, g]
+                if s >= 0:
+                    self._mirror(i, slot, s, U)
+                    slot += 1
+        self.ghost_state(A)
 
-    @ti.kernel
-    def make_ghosts(self):
-        """Mirror every fluid particle within 2h of a wall group across that group's nearest
-        segment (paper Fig. 1); slot (i, g) stays inactive otherwise."""
+    @ti.func
+    def _mirror(self, i, slot, s, U):
+        """Ghost ``slot`` of fluid particle i across segment s: position and velocity."""
         ps = self.ps
-        for slot in range(ps.n_fluid * self.n_groups):
-            i, g = slot // self.n_groups, slot % self.n_groups
-            k = ps.n_real + slot
-            ps.kind[k] = Kind.INACTIVE
-            if ps.kind[i] == Kind.FLUID:
-                s, dist, d_n, inside = self.nearest(ps.x[i], g)
-                if inside and 0.0 < d_n < 2.0 * self.h:
-                    _, _, _, n = self.segment(s)
-                    u_wall = ti.Vector([self.paddle_u[None] * self.moving[s], 0.0])
-                    ps.x[k] = ps.x[i] - 2.0 * d_n * n
-                    u_rel = ps.u[i] - u_wall
-                    ps.u[k] = ps.u[i] - 2.0 * u_rel.dot(n) * n
-                    if ti.static(self.no_slip):
-                        self.u_noslip[slot] = u_wall - u_rel
-                    ps.m[k] = ps.m[i]
-                    ps.kind[k] = Kind.GHOST
-                    self.ghost_seg[slot] = s
+        k = ps.n_real + slot
+        a, _, n = self.segment(s)
+        d_n = (ps.x[i] - a).dot(n)
+        u_wall = ti.Vector([U * self.moving[s], 0.0])
+        ps.x[k] = ps.x[i] - 2.0 * d_n * n
+        u_rel = ps.u[i] - u_wall
+        ps.u[k] = ps.u[i] - 2.0 * u_rel.dot(n) * n
+        if ti.static(self.no_slip):
+            self.u_noslip[slot] = u_wall - u_rel
+        ps.m[k] = ps.m[i]
+        ps.kind[k] = Kind.GHOST
+        self.ghost_of[slot] = i
+        self.ghost_seg[slot] = s
 
-    @ti.kernel
-    def ghost_state(self):
-        """Density and pressure of the active ghosts from their fluid particle."""
+    @ti.func
+    def ghost_state(self, A):
+        """Density and pressure of the live ghosts from their fluid particle (the paddle's
+        acceleration A enters the hydrostatic difference)."""
         ps = self.ps
-        for slot in range(ps.n_fluid * self.n_groups):
-            k = ps.n_real + slot
-            if ps.kind[k] == Kind.GHOST:
-                i = slot // self.n_groups
-                p = ps.p[i]
-                if ti.static(self.hydrostatic):
-                    s = self.ghost_seg[slot]
-                    a_wall = ti.Vector([self.paddle_a[None] * self.moving[s], 0.0])
-                    g_vec = ti.Vector([0.0, -self.g])
-                    p += ps.rho[i] * (g_vec - a_wall).dot(ps.x[k] - ps.x[i])
-                ps.p[k] = p
-                ps.rho[k] = ghost_density(p, self.rho0, self.B)
-                ps.P[k] = p / ps.rho[k] ** 2
+        for slot in range(ps.n_ghost[None]):
+            k, i, s = ps.n_real + slot, self.ghost_of[slot], self.ghost_seg[slot]
+            p = ps.p[i]
+            if ti.static(self.hydrostatic):
+                a_wall = ti.Vector([A * self.moving[s], 0.0])
+                p += ps.rho[i] * (ti.Vector([0.0, -self.g]) - a_wall).dot(ps.x[k] - ps.x[i])
+            ps.p[k] = p
+            ps.rho[k] = ghost_density(p, self.rho0, self.B)
+            ps.P[k] = p / ps.rho[k] ** 2
+            ps.V[k] = ps.m[k] / ps.rho[k]
 
     @ti.kernel
     def first_crossing(self) -> ti.i32:
@@ -149,9 +170,8 @@ class Walls:
         ps = self.ps
         first = ps.n_fluid
         for i in range(ps.n_fluid):
-            if ps.kind[i] == Kind.FLUID:
-                for g in range(self.n_groups):
-                    s, dist, d_n, inside = self.nearest(ps.x[i], g)
-                    if d_n < 0.0:
-                        ti.atomic_min(first, i)
+            for g in range(self.n_groups):
+                _, d_n, _ = self.nearest(ps.x[i], g)
+                if d_n < 0.0:
+                    ti.atomic_min(first, ps.id[i])
         return first if first < ps.n_fluid else -1

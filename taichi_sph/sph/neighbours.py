@@ -1,104 +1,129 @@
-"""Neighbour search on a uniform cell grid of cell size 2h, rebuilt every step.
+"""Neighbour search on a uniform cell grid, rebuilt every step.
 
-Counting sort in three passes, O(N): count the particles of each cell, prefix-sum the
-counts into cell starts, then scatter particle indices into ``order`` in index order.
-The scatter and the prefix sum run serially so the order inside a cell, and with it every
-neighbour sum, is the same on every run: same input, same output bits.
-Particles outside the grid go to an extra last cell that no search visits.
+The grid covers only the box around the fluid (its extent plus a support 2h on each side),
+so its size follows the water, not the tank. A counting sort in three serial passes puts the
+active particles (fluid, boundary, live ghosts) in cell order: count the particles of each
+cell, prefix-sum the counts into cell starts, scatter particle indices into ``order`` in
+index order (and their positions into ``x_sorted``). Serial passes make the order inside a
+cell, and with it every neighbour sum, the same on every run and for every thread count:
+same input, same output bits. Particles outside the box (walls far from the water) go to an
+extra last cell that no search visits.
 
-The first SPH pass of a step searches the 3x3 cells around each fluid particle and records
-its neighbours within 2h in a list (a Verlet list without skin, valid for the whole step since
-both passes use the same positions); the second pass reads the data of those ~25 neighbours
-only, instead of the ~60 candidates of the cells.
+Cells are h wide (``CELLS_PER_SUPPORT`` = 2 across the support 2h): a search visits the 5x5
+cells around a particle, 42 candidates on the initial lattice for its 21 neighbours, where
+3x3 cells of 2h give 61. Cells are numbered row by row, so the cells of one row of that block
+are consecutive in ``order``: a search reads five contiguous ranges. The fluid particles
+themselves are put in cell order every ``REORDER_EVERY`` steps (``sort_fluid``), so that
+neighbours are also neighbours in memory as the flow mixes.
 """
 
 import taichi as ti
 
 from .kinds import Kind
 
+REORDER_EVERY = 20  # steps between reorderings of the fluid particles by cell
+CELLS_PER_SUPPORT = 2  # cells across the kernel support 2h: a search visits (2 C + 1)^2 cells
+
 
 @ti.data_oriented
 class NeighbourGrid:
-    def __init__(self, ps, domain, cell_size: float, max_neighbours: int = 64):
+    def __init__(self, ps, domain, support: float, real):
         self.ps = ps
-        n = ps.n
-        self.max_neighbours = max_neighbours
         x_min, x_max, y_min, y_max = domain
-        self.origin = (x_min, y_min)
-        self.cell_size = cell_size
-        self.nx = int((x_max - x_min) / cell_size) + 1
-        self.ny = int((y_max - y_min) / cell_size) + 1
-        self.n_cells = self.nx * self.ny
-        self.cell = ti.field(ti.i32, n)                  # cell of each particle
-        self.count = ti.field(ti.i32, self.n_cells + 1)  # particles per cell
-        self.start = ti.field(ti.i32, self.n_cells + 2)  # first entry of each cell in order
-        self.cursor = ti.field(ti.i32, self.n_cells + 1)
-        self.order = ti.field(ti.i32, n)                 # particle indices sorted by cell
-        self.n_neighbours = ti.field(ti.i32, ps.n_fluid)  # list length of each fluid particle
-        self.neighbours = ti.field(ti.i32, (ps.n_fluid, max_neighbours))
-        self.most_neighbours = ti.field(ti.i32, ())       # most any particle had this step
+        self.support = support
+        self.cell_size = support / CELLS_PER_SUPPORT
+        m = 2 * CELLS_PER_SUPPORT + 2
+        self.max_cells = ((int((x_max - x_min) / self.cell_size) + m)
+                          * (int((y_max - y_min) / self.cell_size) + m))
+        self.cell = ti.field(ti.i32, ps.n)                # cell of each particle
+        self.start = ti.field(ti.i32, self.max_cells + 2)  # first entry of each cell in order
+        self.cursor = ti.field(ti.i32, self.max_cells + 1)
+        self.order = ti.field(ti.i32, ps.n)               # particle indices sorted by cell
+        self.lo = ti.Vector.field(2, real, ())            # lower corner of the grid
+        self.hi = ti.Vector.field(2, real, ())            # upper corner of the fluid
+        self.nx = ti.field(ti.i32, ())  # cells across the box
+        self.n_cells = ti.field(ti.i32, ())
+        self.x_sorted = ti.Vector.field(2, real, ps.n)    # positions in the order of order
 
     @ti.func
     def cell_coords(self, x):
-        return ti.floor((x - ti.Vector(self.origin)) / self.cell_size, ti.i32)
+        return ti.floor((x - self.lo[None]) / self.cell_size, ti.i32)
 
     @ti.func
-    def inside(self, c):
-        return 0 <= c[0] < self.nx and 0 <= c[1] < self.ny
-
-    def build(self):
-        """Sort the particles into cells (the neighbour lists follow in the first pass)."""
-        self._sort()
+    def cell_index(self, cx, cy):
+        """Number of the cell in column cx, row cy: row by row."""
+        return cy * self.nx[None] + cx
 
     @ti.kernel
-    def _sort(self):
-        self.most_neighbours[None] = 0
-        for c in self.count:
-            self.count[c] = 0
-        for i in self.cell:  # cell of each particle
-            c = self.cell_coords(self.ps.x[i])
-            cell = self.n_cells
-            if self.ps.kind[i] != Kind.INACTIVE and self.inside(c):
-                cell = c[0] + c[1] * self.nx
+    def build(self):
+        """Sort the active particles into the cells of the box around the fluid."""
+        ps, big = self.ps, 1e30
+        self.lo[None] = ti.Vector([big, big])
+        self.hi[None] = ti.Vector([-big, -big])
+        for i in range(ps.n_fluid):  # the fluid's extent (per-thread reductions)
+            ti.atomic_min(self.lo[None], ps.x[i])
+            ti.atomic_max(self.hi[None], ps.x[i])
+        self.lo[None] -= CELLS_PER_SUPPORT * ti.Vector([self.cell_size, self.cell_size])
+        nxy = self.cell_coords(self.hi[None]) + CELLS_PER_SUPPORT + 1
+        self.nx[None] = nxy[0]
+        self.n_cells[None] = ti.min(nxy[0] * nxy[1], self.max_cells)
+        n, n_cells, nx = ps.n_active(), self.n_cells[None], self.nx[None]
+        for c in range(n_cells + 2):
+            self.start[c] = 0
+        for i in range(n):  # cell of each particle
+            c = self.cell_coords(ps.x[i])
+            cell = n_cells
+            if 0 <= c[0] < nx and c[1] >= 0 and self.cell_index(c[0], c[1]) < n_cells:
+                cell = self.cell_index(c[0], c[1])
             self.cell[i] = cell
-            ti.atomic_add(self.count[cell], 1)
         ti.loop_config(serialize=True)
-        for c in range(self.n_cells + 1):  # prefix sum
-            self.start[c + 1] = self.start[c] + self.count[c]
+        for i in range(n):  # particles per cell
+            self.start[self.cell[i] + 1] += 1
+        ti.loop_config(serialize=True)
+        for c in range(n_cells + 1):  # prefix sum
+            self.start[c + 1] += self.start[c]
             self.cursor[c] = self.start[c]
         ti.loop_config(serialize=True)
-        for i in range(self.cell.shape[0]):  # stable scatter
+        for i in range(n):  # stable scatter
             cell = self.cell[i]
             self.order[self.cursor[cell]] = i
             self.cursor[cell] += 1
+        for k in range(n):  # positions in cell order, for searches that stream through them
+            self.x_sorted[k] = ps.x[self.order[k]]
 
-    @ti.func
-    def search_neighbours(self, i, task: ti.template(), acc: ti.template()):
-        """Find the particles within 2h of fluid particle i in the 3x3 cells around it, record
-        them in i's neighbour list and call task(i, j, r_ij, r2, acc) for each. The first pass
-        of a step calls this; later passes of the same step read the list."""
-        n = 0
-        c = self.cell_coords(self.ps.x[i])
-        for d in ti.static(ti.grouped(ti.ndrange((-1, 2), (-1, 2)))):
-            cc = c + d
-            if self.inside(cc):
-                cell = cc[0] + cc[1] * self.nx
-                for k in range(self.start[cell], self.start[cell + 1]):
-                    j = self.order[k]
-                    r_ij = self.ps.x[i] - self.ps.x[j]
-                    r2 = r_ij.norm_sqr()
-                    if 0.0 < r2 < self.cell_size**2:
-                        if n < self.max_neighbours:
-                            self.neighbours[i, n] = j
-                        n += 1
-                        task(i, j, r_ij, r2, acc)
-        self.n_neighbours[i] = ti.min(n, self.max_neighbours)
-        ti.atomic_max(self.most_neighbours[None], n)
+    @ti.kernel
+    def fluid_order(self):
+        """The fluid particles in cell order, into ps.perm (after a build)."""
+        k = 0
+        ti.loop_config(serialize=True)
+        for e in range(self.ps.n_active()):
+            i = self.order[e]
+            if self.ps.kind[i] == Kind.FLUID:
+                self.ps.perm[k] = i
+                k += 1
+
+    def sort_fluid(self):
+        """Reorder the fluid particles by cell (before the ghosts of a step are made)."""
+        self.ps.n_ghost[None] = 0
+        self.build()
+        self.fluid_order()
+        self.ps.permute()
 
     @ti.func
     def for_neighbours(self, i, task: ti.template(), acc: ti.template()):
-        """Call task(i, j, r_ij, r2, acc) for every neighbour j of i found by the search."""
-        for k in range(self.n_neighbours[i]):
-            j = self.neighbours[i, k]
-            r_ij = self.ps.x[i] - self.ps.x[j]
-            task(i, j, r_ij, r_ij.norm_sqr(), acc)
+        """Call task(i, j, r_ij, r2, acc) for every particle j within 2h of fluid particle i:
+        the rows of cells around it, each a contiguous range of ``order`` (and of
+        ``x_sorted``, so the candidates are read in sequence); returns how many there were."""
+        C = ti.static(CELLS_PER_SUPPORT)
+        x_i = self.ps.x[i]
+        c = self.cell_coords(x_i)
+        n = 0
+        for dy in ti.static(range(-C, C + 1)):
+            row = self.cell_index(c[0], c[1] + dy)
+            for k in range(self.start[row - C], self.start[row + C + 1]):
+                r_ij = x_i - self.x_sorted[k]
+                r2 = r_ij.norm_sqr()
+                if 0.0 < r2 < self.support**2:
+                    n += 1
+                    task(i, self.order[k], r_ij, r2, acc)
+        return n

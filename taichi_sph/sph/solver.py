@@ -2,16 +2,16 @@
 
 A step, in the order ``step()`` runs it (docs/numerics.md gives the reasons):
 
+    0. order:       every REORDER_EVERY steps the fluid particles are put in cell order
     1. walls:       the paddle moves to X0(t); ghosts are mirrored across every wall
     2. neighbours:  the cell grid is rebuilt (fluid, boundary and ghost particles)
     3. continuity:  d rho/dt (eq. 6, optionally + delta-SPH) and the XSPH correction
     4. density:     rho <- rho + dt d rho/dt, p from the Tait EOS (eq. 8); ghosts follow
     5. momentum:    du/dt (eq. 7) = pressure + artificial viscosity (eq. 9) + artificial
                     pressure + Lennard-Jones walls + gravity, with the new pressure
-    6. motion:      u <- u + dt du/dt, x <- x + dt (u + XSPH): symplectic Euler
+    6. motion:      u <- u + dt du/dt, x <- x + dt (u + XSPH) (+ shifting): symplectic Euler
     7. time step:   next dt from the CFL, force and viscous conditions
 """
-
 
 import math
 from typing import TYPE_CHECKING
@@ -19,16 +19,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 import taichi as ti
 
-from . import eos
+from . import eos, kernel, kernel_numpy
 from .absorber import damping_rate
 from .artificial_pressure import artificial_pressure
 from .boundary import Walls, lennard_jones
 from .density_diffusion import density_diffusion
-from .kernel import KAPPA, W_and_grad_W
-from .kernel_numpy import cubic_spline
+from .kernel import KAPPA
 from .kinds import Kind
-from .neighbours import NeighbourGrid
+from .neighbours import REORDER_EVERY, NeighbourGrid
 from .particles import Particles
+from .shifting import shift
 from .viscosity import PHI2_OVER_H2, artificial_viscosity
 from .xsph import xsph
 
@@ -52,10 +52,13 @@ class Solver:
         self.B = eos.tait_B(self.c0, self.rho0)
         self.alpha, self.eps = num["alpha"], num["xsph_eps"]
         self.artificial_pressure = num["artificial_pressure"]
-        self.W_dx = float(cubic_spline(self.dx, self.h))
+        self.kernel = num["kernel"]
+        self.W_and_grad_W = kernel.KERNELS[self.kernel]
+        self.W_dx = float(kernel_numpy.KERNELS[self.kernel](self.dx, self.h))
         self.diffusion = num["density_diffusion"] == "fourtakas"
         self.delta = num["delta"]
         self.cfl = num["cfl"]
+        self.shifting, self.shifting_A = num["shifting"] == "fickian", num["shifting_A"]
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
@@ -72,26 +75,28 @@ class Solver:
                            rho0=self.rho0, B=self.B, g=g,
                            hydrostatic_ghosts=num["ghost_pressure"] == "hydrostatic",
                            no_slip=bnd["no_slip"])
-        self.grid = NeighbourGrid(self.ps, setup.domain, KAPPA * self.h)
-        self.stats = ti.field(real, 2)  # max |du/dt|, max mu over the fluid
+        self.grid = NeighbourGrid(self.ps, setup.domain, KAPPA * self.h, real)
+        self.a_max = ti.field(real, ())   # max |du/dt| over the fluid, for the time step
+        self.mu_max = ti.field(real, ())  # max_ij |u_ij . r_ij| / (r^2 + phi^2)
+        self.most_neighbours = ti.field(ti.i32, ())  # most neighbours any particle had
         self.t, self.steps = 0.0, 0
         self.dt = self.cfl * self.h / self.c0
         rho = self.hydrostatic_density(setup.fluid_pos)
         self.ps.load(setup.fluid_pos, rho, rho * self.dx**2, setup.boundary_pos,
                      setup.boundary_kind)
         self._update_pressure()
-        self._set_paddle(0.0)
 
     def hydrostatic_density(self, pos: np.ndarray) -> np.ndarray:
         """Density that holds still water at rest: p = rho0 g (surface - y), eq. 8 inverted."""
         p = self.rho0 * self.g * (self.setup.surface_level - pos[:, 1])
         return eos.density(p, self.rho0, self.B)
 
-    def _set_paddle(self, t: float):
-        if self.motion is not None:
-            self.walls.set_paddle(float(self.motion.position(t)), float(self.motion.velocity(t)),
-                                  float(self.motion.acceleration(t)))
-            self.walls.move_paddle()
+    def _paddle(self, t: float) -> tuple[float, float, float]:
+        """Paddle displacement, velocity and acceleration at t (zeros without a paddle)."""
+        m = self.motion
+        if m is None:
+            return 0.0, 0.0, 0.0
+        return float(m.position(t)), float(m.velocity(t)), float(m.acceleration(t))
 
     # --- per-pair physics, called for every neighbour j of fluid particle i ---------------
 
@@ -99,20 +104,26 @@ class Solver:
     def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
         ps = self.ps
         if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
-            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            inv_r = ti.rsqrt(r2)
+            w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
             u_ij = ps.u[i] - ps.u[j]
             acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
             if ti.static(self.diffusion):
-                acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.m[j], r_ij, r2, gW,
-                                              self.delta, self.h, self.c0, self.rho0,
-                                              self.g)
-            acc.xsph += xsph(u_ij, ps.m[j], ps.rho[i], ps.rho[j], w)
+                acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.V[j], r_ij, gW,
+                                              1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
+                                              self.delta, self.h, self.c0, self.rho0, self.g)
+            acc.xsph += xsph(u_ij, ps.m[j], 2.0 / (ps.rho[i] + ps.rho[j]), w)
+            if ti.static(self.shifting):
+                acc.grad_C += ps.V[j] * gW
+                acc.div_r -= ps.V[j] * r_ij.dot(gW)
 
     @ti.func
     def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
         ps = self.ps
         if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
-            w, gW = W_and_grad_W(r_ij, ti.sqrt(r2), self.h)
+            inv_r = ti.rsqrt(r2)  # the reciprocals the terms share
+            inv_r2_phi2 = 1.0 / (r2 + PHI2_OVER_H2 * self.h**2)
+            w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
             u_ij = ps.u[i] - ps.u[j]
             P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
             if ti.static(self.artificial_pressure):
@@ -120,10 +131,12 @@ class Solver:
             if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
                 if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
                     u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
-            Pi = artificial_viscosity(u_ij, r_ij, r2, ps.rho[i], ps.rho[j], self.alpha,
-                                      self.h, self.c0)  # eq. 9
-            acc.a -= ps.m[j] * (P + Pi) * gW
-            acc.mu = ti.max(acc.mu, ti.abs(u_ij.dot(r_ij)) / (r2 + PHI2_OVER_H2 * self.h**2))
+            u_dot_r = u_ij.dot(r_ij)
+            if ti.static(self.alpha > 0.0):
+                P += artificial_viscosity(u_dot_r, 2.0 / (ps.rho[i] + ps.rho[j]), inv_r2_phi2,
+                                          self.alpha, self.h, self.c0)  # eq. 9
+            acc.a -= ps.m[j] * P * gW
+            acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
         elif r2 < self.lj_r0**2:  # a wall or paddle particle
             acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
                                    self.lj_p1, self.lj_p2)
@@ -132,22 +145,30 @@ class Solver:
 
     @ti.kernel
     def _continuity(self):
+        self.most_neighbours[None] = 0
         for i in range(self.ps.n_fluid):
-            acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]))
-            self.grid.search_neighbours(i, self._continuity_pair, acc)
+            acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
+                            div_r=0.0)
+            n = self.grid.for_neighbours(i, self._continuity_pair, acc)
             self.ps.drho[i] = acc.drho
             self.ps.u_xsph[i] = self.eps * acc.xsph
+            self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
+            ti.atomic_max(self.most_neighbours[None], n)  # a per-thread reduction (0-D field)
 
     @ti.func
     def _pressure(self, i):
         self.ps.p[i] = tait_pressure(self.ps.rho[i], self.rho0, self.B)  # eq. 8
         self.ps.P[i] = self.ps.p[i] / self.ps.rho[i] ** 2
+        self.ps.V[i] = self.ps.m[i] / self.ps.rho[i]
 
     @ti.kernel
-    def _update_density(self, dt: float):
+    def _update_density(self, dt: float, A: float):
+        """rho <- rho + dt d rho/dt, p from eq. 8, and the ghosts' pressure from it (A: the
+        paddle's acceleration)."""
         for i in range(self.ps.n_fluid):
             self.ps.rho[i] += dt * self.ps.drho[i]
             self._pressure(i)
+        self.walls.ghost_state(A)
 
     @ti.kernel
     def _update_pressure(self):
@@ -156,62 +177,75 @@ class Solver:
 
     @ti.kernel
     def _momentum(self):
-        for k in self.stats:
-            self.stats[k] = 0.0
+        self.a_max[None] = 0.0
+        self.mu_max[None] = 0.0
         for i in range(self.ps.n_fluid):
             acc = ti.Struct(a=ti.Vector([0.0, -self.g]), mu=0.0)
             self.grid.for_neighbours(i, self._momentum_pair, acc)
             self.ps.a[i] = acc.a
-            ti.atomic_max(self.stats[0], acc.a.norm())
-            ti.atomic_max(self.stats[1], acc.mu)
+            ti.atomic_max(self.a_max[None], acc.a.norm())  # per-thread reductions (0-D fields)
+            ti.atomic_max(self.mu_max[None], acc.mu)
 
     @ti.kernel
-    def _update_motion(self, dt: float):
-        for i in range(self.ps.n_fluid):
-            u = self.ps.u[i] + dt * self.ps.a[i]
+    def _update_motion(self, dt: float) -> float:
+        """u <- u + dt a, x <- x + dt (u + XSPH); returns the next time step."""
+        ps = self.ps
+        for i in range(ps.n_fluid):
+            u = ps.u[i] + dt * ps.a[i]
             if ti.static(self.absorb):
-                u /= 1.0 + dt * damping_rate(self.ps.x[i][0], self.absorber_start,
+                u /= 1.0 + dt * damping_rate(ps.x[i][0], self.absorber_start,
                                              self.absorber_end, self.absorber_gamma)
-            self.ps.u[i] = u
-            self.ps.x[i] += dt * (u + self.ps.u_xsph[i])
+            ps.u[i] = u
+            ps.x[i] += dt * (u + ps.u_xsph[i])
+            if ti.static(self.shifting):
+                ps.x[i] += shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+        # dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
+        # DualSPHysics; docs/references.md 4.7)
+        dt_force = ti.sqrt(self.h / ti.max(self.a_max[None], 1e-12))
+        dt_cv = self.h / (self.c0 + self.h * self.mu_max[None])
+        return self.cfl * ti.min(dt_force, dt_cv)
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance by one time step (at most dt_max); returns the dt taken."""
         dt = min(self.dt, dt_max)
-        self._set_paddle(self.t)  # 1. walls
-        self.walls.make_ghosts()
-        self.walls.ghost_state()
+        X, U, A = self._paddle(self.t)
+        if self.steps % REORDER_EVERY == 0:  # 0. order
+            self.grid.sort_fluid()
+        self.walls.make_ghosts(X, U, A)  # 1. walls
         self.grid.build()  # 2. neighbours
         self._continuity()  # 3. continuity
-        self._update_density(dt)  # 4. density
-        self.walls.ghost_state()
+        self._update_density(dt, A)  # 4. density
         self._momentum()  # 5. momentum
-        self._update_motion(dt)  # 6. motion
+        self.dt = self._update_motion(dt)  # 6. motion, 7. time step
         self.t += dt
         self.steps += 1
-        self.dt = self.next_dt()  # 7. time step
         return dt
 
-    @ti.kernel
-    def next_dt(self) -> float:
-        """dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
-        DualSPHysics; docs/references.md 4.7)."""
-        dt_force = ti.sqrt(self.h / ti.max(self.stats[0], 1e-12))
-        dt_cv = self.h / (self.c0 + self.h * self.stats[1])
-        return self.cfl * ti.min(dt_force, dt_cv)
+    def checkpoint(self) -> dict:
+        """The state a resumed run needs to continue bit for bit: the fluid fields in their
+        memory order (with ``id``), and the clock."""
+        ps, nf = self.ps, self.ps.n_fluid
+        out = {k: f.to_numpy()[:nf] for k, f in (("x", ps.x), ("u", ps.u), ("rho", ps.rho),
+                                                 ("id", ps.id))}
+        return out | {"t": np.float64(self.t), "dt": np.float64(self.dt),
+                      "steps": np.int64(self.steps)}
 
-    def restore(self, x, u, rho, t: float, dt: float, steps: int):
+    def restore(self, state: dict):
         """Put the fluid back to a checkpointed state (ghosts follow at the next step)."""
-        nf = self.ps.n_fluid
-        for field, value in ((self.ps.x, x), (self.ps.u, u), (self.ps.rho, rho)):
+        ps, nf = self.ps, self.ps.n_fluid
+        for name, field in (("x", ps.x), ("u", ps.u), ("rho", ps.rho)):
             full = field.to_numpy()
-            full[:nf] = value
+            full[:nf] = state[name]
             field.from_numpy(full)
+        ps.id.from_numpy(state["id"])
+        m = ps.m.to_numpy()  # the masses follow the particles into their memory order
+        m[:nf] = self.hydrostatic_density(self.setup.fluid_pos)[state["id"]] * self.dx**2
+        ps.m.from_numpy(m)
         self._update_pressure()
-        self.t, self.dt, self.steps = t, dt, steps
-        self._set_paddle(t)
+        self.t, self.dt, self.steps = float(state["t"]), float(state["dt"]), int(state["steps"])
 
     def state(self) -> dict:
-        """Fluid and boundary particles at time t (the paddle moved to X0(t))."""
-        self._set_paddle(self.t)
+        """Fluid and boundary particles at time t (the paddle moved to X0(t)), fluid in the
+        run's original order."""
+        self.walls.make_ghosts(*self._paddle(self.t))
         return self.ps.state()

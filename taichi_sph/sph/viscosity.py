@@ -12,10 +12,8 @@ PHI2_OVER_H2 = 0.01
 
 
 @ti.func
-def artificial_viscosity(u_ij, r_ij, r2, rho_i, rho_j, alpha, h, c0):
-    """Eq. 9."""
-    u_dot_r = u_ij.dot(r_ij)
-    Pi = 0.0
-    if u_dot_r < 0.0:
-        Pi = -alpha * h * c0 * u_dot_r / (0.5 * (rho_i + rho_j) * (r2 + PHI2_OVER_H2 * h * h))
-    return Pi
+def artificial_viscosity(u_dot_r, inv_rhobar, inv_r2_phi2, alpha, h, c0):
+    """Eq. 9, from u_ij . r_ij and the reciprocals 1 / rhobar_ij and 1 / (r_ij^2 + phi^2)
+    that the other terms of the pair share; max(-u_ij . r_ij, 0) is the "if approaching"
+    without a branch."""
+    return alpha * h * c0 * ti.max(-u_dot_r, 0.0) * inv_rhobar * inv_r2_phi2

@@ -2,10 +2,10 @@
 
 One page a user can share: the case (name, description, the resolved ``case.toml``), the key
 numbers of ``summary.json`` (see ``docs/run_directory.md``), the wave parameters, the
-``stokes`` and ``breaker`` analysis tables when the summary has them, the figures found in
-the run directory and the software versions. Reads only the run directory, so it can be
-rerun on any run; uses only the standard library (no taichi import: versions come from
-``importlib.metadata``).
+``stokes``, ``breaker``, ``wave_statistics`` and ``reflection`` analysis tables when the
+summary has them, the figures found in the run directory and the software versions. Reads
+only the run directory, so it can be rerun on any run; uses only the standard library (no
+taichi import: versions come from ``importlib.metadata``).
 
 Images are referenced by paths relative to the run directory (nothing is embedded), so the
 page keeps working when the whole directory is copied or zipped, and stays small.
@@ -20,9 +20,14 @@ Public API
     ``{"python": ..., "taichi_sph": ..., "taichi": ..., "numpy": ..., "matplotlib": ...,
     "meshio": ..., "imageio": ...}``; "not installed" for a missing package.
 
-Figures shown, in this order, when present: ``stokes.png``, ``profiles.png``,
-``vectors.png``, ``breaker*.png``, ``animation.gif``, the last ``frames/NNNNN.png``, then any
-other ``*.png``/``*.gif``/``*.jpg``/``*.svg`` at the top of the run directory.
+Figures shown, in this order, when present: ``stokes.png``, ``reflection.png``,
+``profiles.png``, ``vectors.png``, ``breaker*.png``, ``animation.gif``, the last
+``frames/NNNNN.png``, then any other ``*.png``/``*.gif``/``*.jpg``/``*.svg`` at the top of the
+run directory.
+
+``wave_statistics`` (:mod:`taichi_sph.analysis.wave_statistics`) is a table with one row per
+gauge, ``reflection`` (:mod:`taichi_sph.analysis.reflection`) a table of its key numbers, one
+row per harmonic, and its warnings, note or error.
 
 ``stokes`` and ``breaker`` are shown whatever their exact layout: a list of records (one per
 gauge or per breaking definition) becomes one table; a dict of records becomes one table
@@ -57,10 +62,24 @@ STOKES_COLUMNS = ("name", "gauge", "x", "H_measured", "H_theory", "ratio", "phas
                   "T_measured", "n_waves", "t_window")
 BREAKER_COLUMNS = ("definition", "name", "x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b",
                    "xi0", "xi_b", "type", "type_offshore", "type_breaking")
+WAVE_STATISTICS_COLUMNS = ("name", "x", "n_waves", "H_mean", "H_max", "T_mean", "mean_level",
+                           "crest_mean", "trough_mean", "dry_fraction", "window", "note")
+HARMONIC_COLUMNS = ("n", "a_I", "a_R", "Kr", "a_se", "phase_I", "phase_R", "L", "k",
+                    "max_abs_sin", "condition", "misfit", "note")
+REFLECTION_ROWS = (("gauges", "gauges", ""), ("x", "gauge positions x", "m"),
+                   ("method", "method", ""), ("H_incident", "incident height H_I", "m"),
+                   ("H_reflected", "reflected height H_R", "m"),
+                   ("Kr", "reflection coefficient Kr = H_R / H_I", ""),
+                   ("Kr_battjes", "Battjes (1974) Kr = min(1, 0.1 xi0^2)", ""),
+                   ("xi0", "surf similarity xi0", ""), ("window", "window", "s"),
+                   ("n_periods", "whole periods", ""), ("window_rule", "window rule", ""),
+                   ("t_reflected", "reflected waves developed at all gauges from", "s"))
 #: entries of a section dict shown as a table of their own, not as a row of the main table
 APART = {"stokes": ("profile",), "breaker": ()}
 
 FIGURES = (("stokes.png", "Generated waves at the gauges against 2nd-order Stokes theory"),
+           ("reflection.png", "Incident and reflected waves separated at the reflection "
+            "gauges"),
            ("profiles.png", "Free-surface profiles"),
            ("vectors.png", "Velocity vectors"))
 
@@ -286,6 +305,28 @@ def _wave(wave: dict) -> str:
     return _kv_table(rows)
 
 
+def _reflection(block) -> str:
+    """The ``reflection`` block: its key numbers, then one row per harmonic, then the
+    warnings, note or error."""
+    if not isinstance(block, dict):
+        return _section_tables(block, HARMONIC_COLUMNS)
+    value = {"gauges": ", ".join(map(str, block["gauges"]))} \
+        if isinstance(block.get("gauges"), list) else {}
+    rows = [(label, value.get(key, block[key]), unit) for key, label, unit in REFLECTION_ROWS
+            if key in block]
+    known = {key for key, _, _ in REFLECTION_ROWS} | {"harmonics", "warnings", "note", "error"}
+    rows += [(key, item) for key, item in block.items() if key not in known]
+    parts = [_kv_table(rows)]
+    if _is_records(block.get("harmonics")):
+        parts.append(_records_table(block["harmonics"], HARMONIC_COLUMNS, caption="harmonics"))
+    for key in ("error", "note"):
+        if block.get(key):
+            parts.append(f"<p><strong>{key}:</strong> {_e(block[key])}</p>")
+    for text in block.get("warnings") or []:
+        parts.append(f'<p class="muted">warning: {_e(text)}</p>')
+    return "\n".join(parts)
+
+
 def _figures(run_dir: Path, summary: dict) -> list[tuple[str, str]]:
     """(relative path, caption) of the images present, in report order."""
     found = [(name, caption) for name, caption in FIGURES if (run_dir / name).is_file()]
@@ -350,6 +391,11 @@ def html_page(run_dir) -> str:
     if "breaker" in summary:
         body += ["<h2>Breaking</h2>", _section_tables(summary["breaker"], BREAKER_COLUMNS,
                                                           APART["breaker"])]
+    if "wave_statistics" in summary:
+        body += ["<h2>Wave statistics at the gauges</h2>",
+                 _section_tables(summary["wave_statistics"], WAVE_STATISTICS_COLUMNS)]
+    if "reflection" in summary:
+        body += ["<h2>Incident and reflected waves</h2>", _reflection(summary["reflection"])]
 
     figures = _figures(run_dir, summary)
     if figures:

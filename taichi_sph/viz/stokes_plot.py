@@ -1,6 +1,7 @@
 """stokes.png, the paper's Fig. 4: each gauge's record over its analysis window against
-2nd-order Stokes theory, then the spatial profile at one snapshot. Reads the run directory's
-``summary.json`` (``stokes``, from ``analysis.stokes``), ``gauges.csv`` and that snapshot."""
+2nd-order Stokes theory, then the spatial profile at one snapshot, with the velocity field's
+numbers under it. Reads the run directory's ``summary.json`` (``stokes`` from
+``analysis.stokes``, ``velocity_field``), ``gauges.csv`` and that snapshot."""
 
 from __future__ import annotations
 
@@ -89,4 +90,9 @@ def plot_stokes(run_dir) -> Path:
     ax.set_ylabel("eta [m]")
     fig.suptitle(f"{summary.get('case', '')}: H = {H} m, T = {T} s, d = {d} m vs 2nd-order Stokes",
                  fontsize=10)
+    velocity = [f"{key}: U/U_th = {w['amplitude_ratio']:.3f}, noise {100 * w['noise']:.1f} %"
+                for key, w in (summary.get("velocity_field") or {}).items() if "noise" in w]
+    if velocity:
+        ax.text(0.0, -0.32, "velocity field below the troughs (linear-wave fit): "
+                + ";  ".join(velocity), transform=ax.transAxes, fontsize=8, va="top")
     return save_figure(fig, run_dir / "stokes.png", 110)

@@ -22,7 +22,10 @@ Sources (section numbers refer to docs/references.md):
   identical to Hughes' (1993) m1 = 4 sinh^2 kd / (sinh 2kd + 2kd)
   (docs/references.md 1.3).
 * Second-order Stokes free surface (docs/references.md 1.2; same expression as
-  basilisk ``src/test/stokes.h``).
+  basilisk ``src/test/stokes.h``), and the third-order correction of the dispersion
+  relation, sigma^2 = g k tanh(kd) [1 + (ka)^2 (9/8 (alpha^2 - 1)^2 + alpha^2)],
+  alpha = coth(kd), a = H/2 (docs/references.md 1.2): a wave of finite height runs faster
+  than the linear one of the same period.
 * Linear shoaling coefficient Ks = sqrt(c0 / (2 cg)) (docs/references.md 1.4, after
   ``surfpy/tools.py``).
 * First evanescent mode sigma^2 = -g k1 tan(k1 d) (docs/references.md 1.5).
@@ -282,3 +285,23 @@ def evanescent_wavenumber(T, d, g=G):
         else:
             hi = mid
     return 0.5 * (lo + hi) / float(d)
+
+
+def third_order_wavenumber(H, T, d, g=G):
+    """Wavenumber [rad/m] of a Stokes wave of height H [m] and period T [s] at depth d [m] by
+    the third-order dispersion relation (module docstring), a = H/2; below the linear one, so
+    that the wave leads a linear wave by (k - k3) x at distance x."""
+    _check_positive(H=H, T=T, d=d)
+    sigma2, a = angular_frequency(T) ** 2, 0.5 * float(H)
+
+    def residual(k):
+        alpha = 1.0 / math.tanh(k * d)
+        return g * k * math.tanh(k * d) * (1.0 + (k * a) ** 2 * (
+            9.0 / 8.0 * (alpha**2 - 1.0) ** 2 + alpha**2)) - sigma2
+
+    k1 = float(wavenumber(T, d, g))
+    lo, hi = 0.5 * k1, k1  # the correction only lowers k; bisection, robust and exact enough
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if residual(mid) < 0 else (lo, mid)
+    return 0.5 * (lo + hi)
