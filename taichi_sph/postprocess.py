@@ -12,9 +12,9 @@ from .rundir import RunDir, load_summary
 def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
     """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
     an unstable run's records end early. What applies follows from summary.json: the Stokes
-    check and the velocity field for a flume without beach, the breaker analysis for a beach,
-    the wave statistics of every wave run with gauges, and the reflection analysis where the
-    case names its gauges."""
+    check and the velocity field for a flume without beach, the breaker and run-up analyses
+    for a beach, the wave statistics of every wave run with gauges, and the reflection
+    analysis where the case names its gauges."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     case = _case_output(run_dir)
@@ -28,10 +28,14 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
         plot_stokes(run_dir)
     if analyze and summary.get("wave") and summary.get("beach"):
         from .analysis.breaking import analyze_breaking
+        from .analysis.runup import analyze_runup
+        from .viz.runup_plot import plot_runup
         from .viz.surf_figures import breaker_figures
 
         analyze_breaking(run_dir)
+        analyze_runup(run_dir)
         breaker_figures(run_dir)
+        plot_runup(run_dir)
     if analyze and summary.get("wave") and summary.get("gauges"):
         from .analysis.wave_statistics import analyze_wave_statistics
 
@@ -41,6 +45,10 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
         from .viz.frames import render_run
 
         render_run(run_dir, fps=case.get("fps", 10))
+        if analyze and summary.get("beach"):
+            from .viz.surf_figures import surf_zone_frames
+
+            surf_zone_frames(run_dir)
     if case.get("vtk", True):
         from .viz.paraview import write_vtk
 

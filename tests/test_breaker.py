@@ -244,6 +244,7 @@ def test_analyze_plunging_run(runs):
         assert d["omega_b"] == pytest.approx(d["H_b"] / 0.07, rel=1e-12)
     assert br["type_observed"] == "plunging"
     assert br["evidence"]["touchdown"] and br["evidence"]["t_touchdown"] == pytest.approx(6.9)
+    assert br["evidence"]["second_jet"] is None  # no snapshot after the touchdown
     L0 = deep_water_wavelength(T)
     assert br["xi0"] == pytest.approx(M / math.sqrt(0.07 / L0))
     assert br["type_predicted"] == "spilling"  # xi0 = 0.378 < 0.5
@@ -298,3 +299,34 @@ def test_plots_and_table(runs, tmp_path):
         assert p.stat().st_size > 10_000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     csv = write_table(rows, tmp_path / "breakers.csv").read_text().splitlines()
     assert len(csv) == 4 and "incipient_gamma_b" in csv[0] and "max_height_x_b" in csv[0]
+
+
+def test_splash_up_and_second_jet():
+    """After a touchdown at x = 1.40 m, t = 7.0 s: the splash-up is the highest surface within
+    half a local wavelength of the touchdown point in the next half period (here a bump of
+    6 cm at 1.45 m, 7.1 s, not the higher one at 1.0 m, out of reach, nor the one 0.5 T
+    later), and the second jet is the first overturn after the touchdown that starts
+    shoreward of the first jet's tip with an overhang of at least half jet_min_extent (the
+    one at 1.5 m, 7.2 s; not the short one before it, nor one seaward of the tip)."""
+    xs = np.arange(1.0, 2.0, DX)
+    ts = np.round(np.arange(6.5, 7.8, 0.1), 10)
+    eta = np.zeros((len(ts), len(xs)))
+    eta[list(ts).index(7.1), np.argmin(abs(xs - 1.45))] = 0.06
+    eta[list(ts).index(7.1), 0] = 0.09  # 0.4 m seaward of the touchdown: beyond half a wavelength
+    eta[list(ts).index(7.6), np.argmin(abs(xs - 1.42))] = 0.08  # more than half a period later
+    prof = {"xs": xs, "t": ts, "eta": eta, "depth": np.full(len(xs), 0.05)}
+
+    def region(x_min, extent, closed=False):
+        return {"x_min": x_min, "jet_tip_x": x_min + extent, "extent": extent, "closed": closed}
+
+    first = region(1.3, 0.1, closed=True)
+    i = list(ts).index
+    events = [(i(7.0), first, 0, 0, True),
+              (i(7.1), region(1.45, 0.005), 0, 0, True),   # too short
+              (i(7.1), region(1.35, 0.03), 0, 0, True),    # seaward of the first tip
+              (i(7.2), region(1.5, 0.02), 0, 0, True)]
+    from taichi_sph.analysis.breaking import _after_touchdown
+
+    splash, second = _after_touchdown(prof, events, (i(7.0), first), T, DX, jet_min=0.03)
+    assert splash == {"t": 7.1, "x": pytest.approx(1.45), "eta": 0.06}
+    assert second == {"t": 7.2, "x": 1.5, "extent": 0.02, "closed": False}

@@ -28,16 +28,16 @@ Two break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the 
     An overhang on a wave with H/h < 0.5 (``MIN_GAMMA``) is surface noise, not breaking, and
     is skipped (case 2 at dx = 0.01 m had one at h = 0.29 m).
     If no snapshot overturns (a spilling breaker), the first snapshot whose front face is
-    steeper than ``steep_face_deg`` (60 deg, over a 2 dx baseline) is used instead; the entry's
+    steeper than ``steep_face_deg`` (60 deg, over two grid cells) is used instead; the entry's
     ``criterion`` says which ("overturning" or "steep_face").
 ``max_height``: the point of maximum wave height. H(x) = max_t eta - min_t eta over the
     developed waves at x (below); x_b = argmax H over the beach (x >= toe: seaward of it the
     waves do not shoal, and numerical damping would put the maximum at the window's seaward
-    edge, as it did in case 2 at alpha = 0.01) with h(x) >= ``min_depth`` (2 dx: a
+    edge, as it did in case 2 at alpha = 0.01) with h(x) >= ``min_depth`` (0.2 H0: a
     shallower column holds fewer than two particle layers and its "height" is swash);
     H_b = H(x_b), h_b = h(x_b), t_b = time of the highest crest at x_b. Counted as a break
     point only if H drops shoreward of x_b to (1 - ``height_drop``) H_b = 0.8 H_b or less,
-    H_b >= max(2 dx, 0.1 H0) and H_b / h_b >= 0.5 (``MIN_GAMMA``: a wave that only decays up
+    H_b >= 0.1 H0 and H_b / h_b >= 0.5 (``MIN_GAMMA``: a wave that only decays up
     the slope from the toe has its maximum there, in water far too deep to break: McCowan's
     limit is 0.78); otherwise its values are null.
 
@@ -51,7 +51,7 @@ first, smaller waves break further shoreward), or the first of all if none is in
 
 Observed breaker type
 ---------------------
-* ``plunging``: a jet whose overhang is at least ``jet_min_extent`` = max(H_b/4, 2 dx) long
+* ``plunging``: a jet whose overhang is at least ``jet_min_extent`` = H_b/4 long
   (x extent of its air gap) and an air pocket of that size closed off from the atmosphere
   (the jet tip has reached the water ahead of the crest), in the developed train. A jet that
   long that is never seen to touch down (run or snapshots ended) is still ``plunging``, with
@@ -59,6 +59,12 @@ Observed breaker type
 * ``spilling``: breaking without such a jet: an overturn shorter than jet_min_extent, or a
   front face steeper than steep_face_deg, or the max-height break point.
 * ``none``: none of these; all break-point values are null.
+
+After the touchdown (``evidence``): the **splash-up**, the highest the water surface rises
+within half a local wavelength of the touchdown point during the half period after it, and a
+**second jet** (the paper's case 2), the first overturn that appears after the touchdown,
+shoreward of the first jet's tip, with an overhang of at least half jet_min_extent (the
+splash plunging in its turn).
 """
 
 from __future__ import annotations
@@ -81,6 +87,10 @@ from ..waves.theory import deep_water_wavelength, wavelength
 from .surf_profiles import developed_start, surface_profiles
 
 MIN_GAMMA = 0.5  #: a wave with H/h below this does not break (McCowan's limit is 0.78)
+# Thresholds in units of the wave, not of dx, so that a finer run is judged by the same rule:
+GAP_MIN = 0.1  #: an air gap under a jet counts if taller than this many H0
+JET_MIN = 0.25  #: a jet is a plunging jet if its overhang is this many H_b long
+MIN_DEPTH = 0.2  #: the max-height search keeps to water deeper than this many H0
 DEFINITIONS = ("incipient", "max_height")
 FIGURES_USE = "incipient"
 
@@ -148,7 +158,7 @@ def _max_height(xs, ts, eta, depth, t_dev, t_end, wet_x, toe, T, dx, H0, height_
     shoreward = Hx[ib + 1:]
     shoreward = shoreward[np.isfinite(shoreward)]
     drop_ok = bool(len(shoreward) and shoreward.min() <= (1 - height_drop) * H_b
-                   and H_b >= max(2 * dx, 0.1 * (H0 or 0.0))
+                   and H_b >= 0.1 * (H0 or 0.0)
                    and H_b >= MIN_GAMMA * depth[ib])
     return ib, int(np.nanargmax(e_win[:, ib])), H_b, drop_ok
 
@@ -193,6 +203,29 @@ def _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg):
     return None
 
 
+def _after_touchdown(prof, events, td, T, dx, jet_min):
+    """The splash-up and the second jet after touchdown ``td`` = (t index, region)."""
+    xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
+    n_td, first = td
+    x_td, t_td = float(first["jet_tip_x"]), float(ts[n_td])
+    i_td = int(np.clip(np.searchsorted(xs, x_td), 0, len(xs) - 1))
+    half = 0.5 * _local_wavelength(T, depth[i_td], dx)
+    near = (xs >= x_td - half) & (xs <= x_td + half)
+    after = np.flatnonzero((ts > t_td) & (ts <= t_td + 0.5 * T))
+    splash = None
+    if len(after) and near.any():
+        window = np.where(near[None, :], eta[after], np.nan)
+        if np.isfinite(window).any():
+            k, i = np.unravel_index(np.nanargmax(window), window.shape)
+            splash = {"t": float(ts[after[k]]), "x": float(xs[i]), "eta": float(window[k, i])}
+    second = next(({"t": float(ts[n]), "x": float(r["x_min"]), "extent": float(r["extent"]),
+                    "closed": bool(r["closed"])}
+                   for n, r, *_ in sorted(events, key=lambda e: (e[0], e[1]["x_min"]))
+                   if t_td < ts[n] <= t_td + T and r["x_min"] > x_td
+                   and r["extent"] >= 0.5 * jet_min), None)
+    return splash, second
+
+
 def _constants(summary):
     """(T, H0, L0, m, xi0) of a run: period, deep-water height, L0, beach slope, xi0."""
     wave = summary.get("wave") or {}
@@ -211,16 +244,17 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     """Break point, breaker indices and breaker type of a run; writes summary["breaker"].
 
     See the module docstring for the definitions and thresholds. Keyword overrides: gap_min
-    (dx), jet_min_extent (max(H_b/4, 2 dx)), steep_face_deg (60), height_drop (0.2),
-    min_depth (2 dx), t_window ((t0, t1) instead of the developed-train window).
+    (0.1 H0), jet_min_extent (H_b/4), steep_face_deg (60), height_drop (0.2), min_depth
+    (0.2 H0), t_window ((t0, t1) instead of the developed-train window).
     Returns the dict written (JSON-safe; null where a value does not exist).
     """
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     dx = float(summary["dx"])
-    gap_min = dx if gap_min is None else float(gap_min)
-    min_depth = 2 * dx if min_depth is None else float(min_depth)
     T, H0, L0, m, xi0 = _constants(summary)
+    H_ref = H0 or 4 * dx
+    gap_min = GAP_MIN * H_ref if gap_min is None else float(gap_min)
+    min_depth = MIN_DEPTH * H_ref if min_depth is None else float(min_depth)
     result = {"incipient": _null_definition(), "max_height": _null_definition(),
               "xi0": xi0, "type_predicted": classify_breaker(xi0) if xi0 is not None else None,
               "type_observed": "none", "figures_use": FIGURES_USE,
@@ -277,16 +311,19 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
         inc.update(criterion="steep_face", developed=True, face_x=float(xs[i]))
 
     # observed type
-    H_ref = next((d["H_b"] for d in (inc, mh) if d.get("H_b")), H0 or 4 * dx)
-    jet_min = max(H_ref / 4, 2 * dx) if jet_min_extent is None else float(jet_min_extent)
+    H_b_ref = next((d["H_b"] for d in (inc, mh) if d.get("H_b")), H0 or 4 * dx)
+    jet_min = JET_MIN * H_b_ref if jet_min_extent is None else float(jet_min_extent)
     result["thresholds"]["jet_min_extent"] = jet_min
     big = [e for e in dev_events if e[1]["extent"] >= jet_min]
     closed = [e for e in big if e[1]["closed"]]
+    splash, second = (_after_touchdown(prof, events, closed[0][:2], T, dx, jet_min)
+                      if closed else (None, None))
     ev.update(overturn_events=len(events), developed_overturn_events=sum(e[4] for e in events),
               jet_extent_max=max((e[1]["extent"] for e in dev_events), default=None),
               jet=bool(big), touchdown=bool(closed),
               t_touchdown=float(ts[closed[0][0]]) if closed else None,
               x_touchdown=closed[0][1]["jet_tip_x"] if closed else None,
+              splash_up=splash, second_jet=second,
               steep_face=({"t": float(ts[steep[0]]), "x": float(xs[steep[1]])}
                           if steep is not None else None))
     if big:
@@ -296,6 +333,8 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     else:
         result["type_observed"] = "none"
         inc, mh = _null_definition(), _null_definition()
+    for d in (inc, mh):  # how many particle spacings the breaker is tall
+        d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
     result["incipient"], result["max_height"] = inc, mh
     return _finish(run_dir, result, write)
 

@@ -61,25 +61,32 @@ def fluid_fraction(pos, dx, h, xs, ys):
 
     pos: (N, 2) particle positions [m]; dx: particle spacing (V_j = dx^2); h: smoothing
     length [m]; xs, ys: grid coordinates (any order). Returns phi[len(ys), len(xs)]; ~1 inside
-    the water, 1/2 at its surface, 0 further than 2h from every particle. The pairs within 2h
-    come from two k-d trees (scipy.spatial.cKDTree.sparse_distance_matrix).
+    the water, 1/2 at its surface, 0 further than 2h from every particle.
     """
     xs = np.atleast_1d(np.asarray(xs, float))
     ys = np.atleast_1d(np.asarray(ys, float))
-    phi = np.zeros(len(ys) * len(xs))
+    X, Y = np.meshgrid(xs, ys)
+    return fluid_fraction_at(np.column_stack([X.ravel(), Y.ravel()]), pos, dx, h).reshape(
+        len(ys), len(xs))
+
+
+def fluid_fraction_at(points, pos, dx, h):
+    """The fluid fraction phi at each of the (M, 2) ``points``; the pairs within 2h come from
+    two k-d trees (scipy.spatial.cKDTree.sparse_distance_matrix)."""
+    points = np.asarray(points, float).reshape(-1, 2)
+    phi = np.zeros(len(points))
     pos = np.asarray(pos, float).reshape(-1, 2)
     pos = pos[np.isfinite(pos).all(axis=1)]
     R = KAPPA * h
-    if len(xs) and len(ys) and len(pos):
-        keep = ((pos[:, 0] >= xs.min() - R) & (pos[:, 0] <= xs.max() + R)
-                & (pos[:, 1] >= ys.min() - R) & (pos[:, 1] <= ys.max() + R))
-        if keep.any():
-            X, Y = np.meshgrid(xs, ys)
-            grid = cKDTree(np.column_stack([X.ravel(), Y.ravel()]))
-            pairs = grid.sparse_distance_matrix(cKDTree(pos[keep]), R, output_type="coo_matrix")
+    if len(points) and len(pos):
+        lo, hi = points.min(axis=0) - R, points.max(axis=0) + R
+        pos = pos[np.all((pos >= lo) & (pos <= hi), axis=1)]
+        if len(pos):
+            pairs = cKDTree(points).sparse_distance_matrix(cKDTree(pos), R,
+                                                           output_type="coo_matrix")
             phi = dx * dx * np.bincount(pairs.row, weights=cubic_spline(pairs.data, h),
-                                        minlength=len(phi))
-    return phi.reshape(len(ys), len(xs))
+                                        minlength=len(points))
+    return phi
 
 
 def wall_force(pos, p, dx, h, x_wall, *, dy=None):

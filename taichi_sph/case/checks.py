@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..waves.theory import breaking_limit_height, wavelength
 from .schema import CaseError
-from .wave import paddle_travel, wave_height
+from .wave import learning_window, paddle_travel, wave_height
 
 
 def _fail(field: str, value, limit: str):
@@ -87,3 +87,11 @@ def check_physics(cfg: dict) -> None:
         _fail("wave.H" if w["H"] > 0 else "wave.H0", w["H"] or w["H0"],
               f"paddle stroke {2 * travel:.3g} m does not fit in the tank: its excursion must "
               f"be < half the distance to {what} ({room:.3g} m)")
+    if w["absorption"] == "active":
+        t0, t1 = learning_window(cfg)
+        if t1 - t0 < 2 * T:
+            raise CaseError(f"field 'wave.absorption' = 'active': the paddle needs 2 periods "
+                            f"of its own waves before reflected ones come back to learn them, "
+                            f"and the nearest reflector leaves {max(t1 - t0, 0) / T:.1f} "
+                            f"(from {t0:.2f} s to {t1:.2f} s): move it further away or "
+                            f"shorten wave.ramp_periods")

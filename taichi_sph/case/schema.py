@@ -37,6 +37,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "t_end": Key(float, 1.0, "simulated time", "s", positive=True),
         "snapshot_every": Key(float, 0.05, "interval between snapshots (and frames)", "s",
                               positive=True),
+        "fine_snapshot_from": Key(float, 0.0, "from this time on, snapshots every "
+                                  "fine_snapshot_every (0 = never): frames that show a "
+                                  "breaking jet", "s", lo=0.0),
+        "fine_snapshot_every": Key(float, 0.02, "snapshot interval from fine_snapshot_from "
+                                   "on", "s", positive=True),
     },
     "geometry": {
         "length": Key(float, 1.0, "tank length from the left wall / paddle rest position to "
@@ -98,6 +103,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                      choices=(1, 2)),
         "ramp_periods": Key(float, 3.0, "smooth start of the paddle over this many periods",
                             lo=0.0),
+        "absorption": Key(str, "none", "active absorption of returning waves at the paddle "
+                          "(waves/absorption.py)", choices=("none", "active")),
     },
     "absorber": {
         "start": Key(float, 0.0, "x where the damping zone begins (0 = none)", "m", lo=0.0),

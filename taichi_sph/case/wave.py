@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
-from ..waves.theory import shoaling_coefficient, wavelength, wavenumber
+from ..waves.absorption import AbsorbingPaddle
+from ..waves.theory import group_velocity, shoaling_coefficient, wavelength, wavenumber
 from ..waves.wavemaker import PistonWavemaker
+
+#: the periods after the ramp before the absorbing paddle starts learning its reference
+SETTLE_PERIODS = 1.0
 
 
 def wave_height(cfg: dict) -> float:
@@ -12,19 +16,45 @@ def wave_height(cfg: dict) -> float:
     return w["H"] if w["H"] > 0 else w["H0"] * shoaling_coefficient(w["T"], d)
 
 
-def wavemaker(cfg: dict) -> PistonWavemaker | None:
-    """The piston paddle of a flume case (None for a tank or a dam break)."""
+def wavemaker(cfg: dict) -> PistonWavemaker | AbsorbingPaddle | None:
+    """The piston paddle of a flume case (None for a tank or a dam break), absorbing the
+    waves that come back to it if the case asks for it (``wave.absorption``)."""
     if cfg["case"]["geometry"] != "flume":
         return None
     w = cfg["wave"]
-    return PistonWavemaker(wave_height(cfg), w["T"], cfg["geometry"]["water_depth"],
-                           ramp_periods=w["ramp_periods"], order=w["order"])
+    target = PistonWavemaker(wave_height(cfg), w["T"], cfg["geometry"]["water_depth"],
+                             ramp_periods=w["ramp_periods"], order=w["order"])
+    if w["absorption"] != "active":
+        return target
+    return AbsorbingPaddle(target, learning_window(cfg), cfg["gauges"]["every"])
+
+
+def first_reflector(cfg: dict) -> float:
+    """x of the nearest thing that sends waves back to the paddle [m]: the damping zone's
+    start, the beach toe or the end wall."""
+    geo = cfg["geometry"]
+    xs = [geo["length"] if geo["beach_slope"] == 0 else geo["beach_toe"]]
+    return min(xs + ([cfg["absorber"]["start"]] if cfg["absorber"]["start"] else []))
+
+
+def learning_window(cfg: dict) -> tuple[float, float]:
+    """When the paddle's own waves are developed at it and none has come back yet: from the
+    end of the ramp plus ``SETTLE_PERIODS`` to the return of the ramp's middle from the first
+    reflector at the group velocity (the rule of analysis.stokes.reflection_free_end)."""
+    w, d = cfg["wave"], cfg["geometry"]["water_depth"]
+    T = w["T"]
+    back = 0.5 * w["ramp_periods"] * T + 2 * first_reflector(cfg) / group_velocity(T, d)
+    return (w["ramp_periods"] + SETTLE_PERIODS) * T, back
 
 
 def paddle_travel(cfg: dict) -> float:
-    """Largest excursion of the paddle from its rest position [m] (0 without a paddle)."""
+    """Largest excursion of the paddle from its rest position [m] (0 without a paddle); an
+    absorbing paddle may add as much again to cancel a wave as high as its own."""
     motion = wavemaker(cfg)
-    return motion.stroke / 2 + abs(motion.amplitude2) if motion else 0.0
+    if motion is None:
+        return 0.0
+    travel = motion.stroke / 2 + abs(motion.amplitude2)
+    return 2 * travel if isinstance(motion, AbsorbingPaddle) else travel
 
 
 def wave_info(cfg: dict, motion: PistonWavemaker | None) -> dict | None:
@@ -34,4 +64,7 @@ def wave_info(cfg: dict, motion: PistonWavemaker | None) -> dict | None:
     w, d = cfg["wave"], cfg["geometry"]["water_depth"]
     return {"H": motion.H, "H0": w["H0"] or None, "T": w["T"], "d": d,
             "k": wavenumber(w["T"], d), "L": wavelength(w["T"], d), "stroke": motion.stroke,
-            "m1": motion.m1, "order": w["order"], "ramp_periods": w["ramp_periods"]}
+            "m1": motion.m1, "order": w["order"], "ramp_periods": w["ramp_periods"],
+            "absorption": w["absorption"],
+            "learning_window": (list(motion.t_learn) if isinstance(motion, AbsorbingPaddle)
+                                else None)}

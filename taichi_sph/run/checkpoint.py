@@ -30,7 +30,8 @@ class StopFlag:
 
 
 def write_checkpoint(rd: RunDir, solver, summary: dict, counters: dict):
-    rd.write_checkpoint(**solver.checkpoint(), snapshot=np.int64(counters["snapshot"]),
+    extra = solver.motion.state() if hasattr(solver.motion, "state") else {}
+    rd.write_checkpoint(**solver.checkpoint(), **extra, snapshot=np.int64(counters["snapshot"]),
                         gauge=np.int64(counters["gauge"]),
                         wall_seconds=np.float64(counters["wall_seconds"]))
     rd.write_summary(summary | {"steps": solver.steps, "t": solver.t})
@@ -41,6 +42,8 @@ def restore(rd: RunDir, solver) -> tuple[dict, dict]:
     summary and the output counters to go on with."""
     ck = rd.read_checkpoint()
     solver.restore(ck)
+    if hasattr(solver.motion, "restore"):  # an absorbing paddle's correction
+        solver.motion.restore(ck)
     counters = {"snapshot": int(ck["snapshot"]), "gauge": int(ck["gauge"]),
                 "wall_seconds": float(ck["wall_seconds"])}
     summary = rd.read_summary()

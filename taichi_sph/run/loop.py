@@ -50,19 +50,20 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
         gauges = Recorder(rd, names, cfg["gauges"]["x"], setup, solver, motion,
                           append=counters["gauge"] > 0)
     every_snap, every_gauge = c["snapshot_every"], cfg["gauges"]["every"]
+    snapshot_time = snapshot_times(c)
     next_checkpoint = solver.t + out_cfg["checkpoint_every"]
     bar = Progress(c["t_end"], solver.t, enabled=progress)
     status, message = "completed", None
     start_steps = solver.steps
     with StopFlag() as stop:
         while True:
-            t_snap = counters["snapshot"] * every_snap
+            t_snap = snapshot_time(counters["snapshot"])
             if solver.t >= t_snap - 1e-9 * every_snap:
                 summary["snapshots"].append({"index": counters["snapshot"], "t": solver.t,
                                              "file": rd.write_snapshot(counters["snapshot"],
                                                                        solver.t, solver.state())})
                 counters["snapshot"] += 1
-                t_snap = counters["snapshot"] * every_snap
+                t_snap = snapshot_time(counters["snapshot"])
             t_gauge = counters["gauge"] * every_gauge
             if gauges and solver.t >= t_gauge - 1e-9 * every_gauge:
                 gauges.sample(solver.t)
@@ -144,9 +145,22 @@ def _initial_summary(cfg, setup, solver, motion, names) -> dict:
     }
 
 
+def snapshot_times(c: dict):
+    """The time of snapshot i: every ``snapshot_every`` seconds, then every
+    ``fine_snapshot_every`` from the last regular snapshot before ``fine_snapshot_from`` on."""
+    every, fine_from, fine = c["snapshot_every"], c["fine_snapshot_from"], c["fine_snapshot_every"]
+    n0 = math.floor(fine_from / every + 1e-9) if fine_from > 0 else math.inf
+
+    def time(i: int) -> float:
+        return i * every if i <= n0 else n0 * every + (i - n0) * fine
+
+    return time
+
+
 class Recorder:
     """Samples the free-surface elevation at the gauges into gauges.csv and the paddle's
-    displacement X, velocity U and pressure force F (per metre of span) into paddle.csv."""
+    displacement X, velocity U and pressure force F (per metre of span) into paddle.csv, and
+    gives an absorbing paddle the elevation 2h in front of it."""
 
     def __init__(self, rd: RunDir, names, gauge_x, setup, solver, motion, append: bool):
         self.solver, self.motion, self.swl = solver, motion, setup.still_water_level
@@ -164,6 +178,9 @@ class Recorder:
             X = float(self.motion.position(t))
             F = wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)
             self.paddle.write(t, (X, float(self.motion.velocity(t)), F))
+        if hasattr(self.motion, "feedback"):  # an absorbing paddle: the surface in front of it
+            eta = free_surface(x, s.dx, [X + 2 * s.h], h=s.h)[0] - self.swl
+            self.motion.feedback(t, float(eta))
 
 
 def default_out(cfg: dict) -> Path:

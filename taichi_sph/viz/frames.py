@@ -256,12 +256,16 @@ def render_frame(snapshot: dict, summary: dict, path, *, vmax: float, zoom=None,
 
 def render_run(run_dir, *, zoom=None, fps: float = 10, width: int = 960,
                height: int | None = None, vmax: float | None = None, every: int = 1,
-               gif: bool = True) -> dict:
-    """Render every ``every``-th snapshot of a run directory to ``frames/NNNNN.png`` and
-    (``gif``) ``animation.gif``, on one fixed |u| colour scale (module doc)."""
+               gif: bool = True, t_range=None, name: str = "frames") -> dict:
+    """Render every ``every``-th snapshot of a run directory (those with t in ``t_range``, if
+    given) to ``<name>/NNNNN.png`` and (``gif``) a GIF, ``animation.gif`` for the default
+    name and ``<name>.gif`` otherwise, on one fixed |u| colour scale (module doc)."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
-    entries = RunDir(run_dir).snapshot_entries(summary)[:: max(1, int(every))]
+    entries = RunDir(run_dir).snapshot_entries(summary)
+    if t_range is not None:
+        entries = [e for e in entries if t_range[0] - 1e-9 <= e["t"] <= t_range[1] + 1e-9]
+    entries = entries[:: max(1, int(every))]
     if not entries:
         raise FileNotFoundError(f"{run_dir} has no snapshots to render")
     if vmax is None:
@@ -270,8 +274,7 @@ def render_run(run_dir, *, zoom=None, fps: float = 10, width: int = 960,
     renderer = FrameRenderer(summary, vmax=vmax, zoom=zoom, width=width, height=height)
     frames, titles, times, images = [], [], [], []
     for e in entries:
-        info = renderer.draw(load_snapshot(e["path"]),
-                             run_dir / "frames" / f"{e['index']:05d}.png")
+        info = renderer.draw(load_snapshot(e["path"]), run_dir / name / f"{e['index']:05d}.png")
         frames.append(info["path"])
         titles.append(info["title"])
         times.append(info["t"])
@@ -279,7 +282,7 @@ def render_run(run_dir, *, zoom=None, fps: float = 10, width: int = 960,
             images.append(info["image"])
     gif_path = None
     if gif:
-        gif_path = run_dir / "animation.gif"
+        gif_path = run_dir / ("animation.gif" if name == "frames" else f"{name}.gif")
         _save_gif(images, gif_path, fps)
     return {"frames": frames, "gif": gif_path, "vmax": vmax, "times": times,
             "indices": [e["index"] for e in entries], "titles": titles,

@@ -80,6 +80,7 @@ APART = {"stokes": ("profile",), "breaker": ()}
 FIGURES = (("stokes.png", "Generated waves at the gauges against 2nd-order Stokes theory"),
            ("reflection.png", "Incident and reflected waves separated at the reflection "
             "gauges"),
+           ("runup.png", "Run-up: the shoreline's height above still water"),
            ("profiles.png", "Free-surface profiles"),
            ("vectors.png", "Velocity vectors"))
 
@@ -396,6 +397,14 @@ def html_page(run_dir) -> str:
                  _section_tables(summary["wave_statistics"], WAVE_STATISTICS_COLUMNS)]
     if "reflection" in summary:
         body += ["<h2>Incident and reflected waves</h2>", _reflection(summary["reflection"])]
+    if "velocity_field" in summary:
+        body += ["<h2>Velocity field under the waves</h2>",
+                 _section_tables(summary["velocity_field"], ("x", "amplitude_ratio", "noise"))]
+    if "runup" in summary:
+        runup = {k: v for k, v in summary["runup"].items()
+                 if k not in ("t", "x_shoreline", "R_series")}
+        body += ["<h2>Run-up</h2>", _section_tables(runup, ("t", "R", "x", "developed"),
+                                                     ("per_wave",))]
 
     figures = _figures(run_dir, summary)
     if figures:

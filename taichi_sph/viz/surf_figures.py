@@ -182,3 +182,28 @@ def breaker_figures(run_dir) -> list[Path]:
     plot_velocity_vectors(run_dir, b["t_b"] + T / 8, run_dir / "vectors.png",
                           zoom=(b["x_b"] - 0.4, b["x_b"] + 0.5, d - 0.25, d + 0.2))
     return [run_dir / "profiles.png", run_dir / "vectors.png"]
+
+
+def surf_zone_frames(run_dir, fps: float = 20) -> dict | None:
+    """Frames and a GIF zoomed on the surf zone (``surf/NNNNN.png``, ``surf.gif``): from one
+    local wavelength seaward of the break point to beyond the run-up limit, from 1.5 T before
+    breaking to the end, on one fixed |u| scale; None if the analysis found no break point."""
+    run_dir = Path(run_dir)
+    summary = load_summary(run_dir)
+    breaker = summary.get("breaker") or {}
+    b = breaker.get(breaker.get("figures_use", ""), {})
+    if b.get("x_b") is None:
+        b = breaker.get("max_height", {})
+    if b.get("x_b") is None:
+        return None
+    from ..waves.theory import wavelength
+    from .frames import render_run
+
+    wave, swl = summary["wave"], float(summary["still_water_level"])
+    H0, T = float(wave.get("H0") or wave["H"]), float(wave["T"])
+    x0 = b["x_b"] - wavelength(T, max(float(b["h_b"]), 0.5 * H0))
+    runup = summary.get("runup") or {}
+    x1 = max(runup.get("x") or 0.0, b["x_b"]) + 0.5 * H0 / float(summary["beach"]["slope"])
+    zoom = (x0, x1, swl - 2.5 * H0, swl + 2.5 * H0)
+    return render_run(run_dir, zoom=zoom, fps=fps, t_range=(b["t_b"] - 1.5 * T, np.inf),
+                      name="surf")

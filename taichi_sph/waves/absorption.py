@@ -1,0 +1,121 @@
+"""Active wave absorption at the piston (plain Python): the paddle moves so as to make the
+target waves and, at the same time, to swallow the waves that come back to it, instead of
+reflecting them into the flume again.
+
+The piston's linear transfer (Biesel, docs/references.md 1.3) says that a paddle velocity U
+sends out a wave eta = (m1 / sigma) U. A wave eta_R arriving at the paddle would be reflected
+whole by a paddle that ignores it; a paddle that adds the velocity
+
+    U_c = - (sigma / m1) eta_R
+
+sends out -eta_R on top of its target wave and so cancels that reflection: the time-domain
+absorption of Schaffer & Klopman (2000) for a narrow band around sigma, the form DualSPHysics'
+AWAS uses (Altomare et al. 2017), docs/references.md 1.6.
+
+eta_R is what the paddle sees beyond what it makes. We take the surface elevation eta_m
+measured 2h in front of the paddle (where the kernel sum is not cut by it) and subtract the
+elevation the paddle made there before any wave came back: one period of eta_m, averaged over
+the periods between the end of the ramp (plus one period) and the first return of reflected
+waves, as a periodic reference. This subtracts the evanescent modes and whatever the SPH paddle
+makes differently from theory, which a theoretical reference would leave in eta_R and the
+paddle would then try to cancel. Before the reference is complete nothing is corrected.
+
+Two filters keep the paddle in place: eta_R has its mean over the last period removed (a
+set-down or a slow seiche would otherwise push the paddle steadily one way; the correction
+starts once a period of eta_R is there to average), and a drift term
+-X_c / (5 T) pulls the accumulated correction X_c back to zero. The correction is updated at
+every sample of the run's gauges and held linear in between (so the paddle's acceleration
+stays finite).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+DRIFT_PERIODS = 5.0  #: time constant of the pull of the paddle back to its target path [T]
+
+
+class AbsorbingPaddle:
+    """A piston wavemaker (``PistonWavemaker``) with active absorption; it moves as the target
+    plus the correction, and ``feedback`` gives it each new measurement.
+
+    t_learn = (t0, t1): the window whose periods make the reference elevation at the paddle
+    (after the ramp, before reflected waves come back).
+    """
+
+    def __init__(self, target, t_learn: tuple[float, float], dt_sample: float):
+        self.target = target
+        self.gain = target.sigma / target.m1
+        self.t_learn = (float(t_learn[0]), float(t_learn[1]))
+        self.dt_sample = float(dt_sample)
+        self.n_phase = max(8, int(round(target.T / self.dt_sample)))
+        self.ref_sum = np.zeros(self.n_phase)
+        self.ref_count = np.zeros(self.n_phase)
+        self.recent = []  # (t, eta_R) of the last period, for its mean
+        self.t_k, self.U_k, self.U_next, self.X_k = 0.0, 0.0, 0.0, 0.0
+
+    def __getattr__(self, name):  # H, T, d, sigma, m1, stroke, amplitude2 ... of the target
+        return getattr(self.target, name)
+
+    def _phase(self, t: float) -> int:
+        return int(math.floor((t % self.T) / self.T * self.n_phase + 0.5)) % self.n_phase
+
+    @property
+    def learned(self) -> bool:
+        return bool(np.all(self.ref_count > 0))
+
+    def _U_c(self, t):
+        s = np.clip((np.asarray(t, float) - self.t_k) / self.dt_sample, 0.0, 1.0)
+        return self.U_k + s * (self.U_next - self.U_k)
+
+    def _X_c(self, t):
+        """X_c(t) = X_k + integral of U_c from t_k (U_c linear over one sample, then held)."""
+        tau = np.clip(np.asarray(t, float) - self.t_k, 0.0, None)
+        ramp = np.minimum(tau, self.dt_sample)
+        return (self.X_k + self.U_k * tau + 0.5 * (self.U_next - self.U_k) * ramp**2
+                / self.dt_sample + (self.U_next - self.U_k) * (tau - ramp))
+
+    def position(self, t):
+        return self.target.position(t) + self._X_c(t)
+
+    def velocity(self, t):
+        return self.target.velocity(t) + self._U_c(t)
+
+    def acceleration(self, t):
+        inside = (np.asarray(t, float) - self.t_k) < self.dt_sample
+        return self.target.acceleration(t) + np.where(
+            inside, (self.U_next - self.U_k) / self.dt_sample, 0.0)
+
+    def feedback(self, t: float, eta_measured: float) -> None:
+        """A new measurement eta_m at time t (a sample of the run's gauges)."""
+        self.X_k, self.U_k, self.t_k = float(self._X_c(t)), float(self._U_c(t)), float(t)
+        phase = self._phase(t)
+        if self.t_learn[0] <= t <= self.t_learn[1] and math.isfinite(eta_measured):
+            self.ref_sum[phase] += eta_measured
+            self.ref_count[phase] += 1
+        if t <= self.t_learn[1] or not self.learned or not math.isfinite(eta_measured):
+            self.U_next = self.U_k
+            return
+        eta_R = eta_measured - self.ref_sum[phase] / self.ref_count[phase]
+        full = bool(self.recent) and self.recent[0][0] <= t - self.T + 0.5 * self.dt_sample
+        self.recent = [(tr, e) for tr, e in self.recent if tr > t - self.T] + [(t, eta_R)]
+        if not full:  # a period of eta_R first, so that its mean is the mean
+            self.U_next = self.U_k
+            return
+        eta_R -= np.mean([e for _, e in self.recent])
+        self.U_next = -self.gain * eta_R - self.X_k / (DRIFT_PERIODS * self.T)
+
+    def state(self) -> dict:
+        """What a checkpoint keeps, to resume the correction exactly."""
+        recent = np.array(self.recent, float).reshape(-1, 2)
+        return {"absorb_ref_sum": self.ref_sum, "absorb_ref_count": self.ref_count,
+                "absorb_recent": recent,
+                "absorb_k": np.array([self.t_k, self.U_k, self.U_next, self.X_k])}
+
+    def restore(self, state: dict) -> None:
+        self.ref_sum = np.array(state["absorb_ref_sum"], float)
+        self.ref_count = np.array(state["absorb_ref_count"], float)
+        self.recent = [tuple(r) for r in np.asarray(state["absorb_recent"], float)]
+        self.t_k, self.U_k, self.U_next, self.X_k = (float(v) for v in state["absorb_k"])
