@@ -1,4 +1,4 @@
-"""The command line: ``taichi-sph run | info | render | analyze | sweep``."""
+"""The command line: ``taichi-sph run | info | render | analyze | sweep | compare``."""
 
 import argparse
 import sys
@@ -97,6 +97,14 @@ def cmd_sweep(args):
     return 0 if all(r["status"] == "completed" for r in results) else 1
 
 
+def cmd_compare(args):
+    from .compare import compare_runs
+
+    table = compare_runs([Path(d) for d in args.run_dirs], Path(args.out))
+    print(f"table: {table}; figure: {table.with_suffix('.png')}")
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="taichi-sph", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -136,6 +144,10 @@ def build_parser():
     p = sub.add_parser("analyze", help="rerun the analysis of a run directory")
     p.add_argument("run_dir")
     p.set_defaults(func=cmd_analyze)
+    p = sub.add_parser("compare", help="Stokes-check results of flume runs side by side")
+    p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
+    p.add_argument("--out", default="renders/compare", help="where comparison.csv/png go")
+    p.set_defaults(func=cmd_compare)
     return parser
 
 

@@ -82,6 +82,32 @@ CLOSED = ("reflecting_wall", "numerics.dx=0.01", "geometry.water_depth=0.25",
           "case.snapshot_every=0.5")
 
 
+def test_correction_meets_the_wave_at_the_paddle():
+    """Measured s = 0.064 m in front of the paddle (2h at dx = 0.016 m), a returning wave
+    passes there s / c = 0.052 s (k s = 0.41 rad) before it reaches the paddle: the velocity
+    the paddle adds is -(sigma / m1) eta_R delayed by s / c, within 5 % of its amplitude after
+    10 periods (the drift term's 3.2 %, previous test), and not the undelayed one, which is
+    2 sin(0.41 / 2) = 41 % of the amplitude away."""
+    p = AbsorbingPaddle(PistonWavemaker(0.08, 0.8, 0.4, ramp_periods=3.0), (3.2, 7.2), DT,
+                        ahead=0.064)
+    delay = 0.064 * p.target.k / p.target.sigma
+    assert delay == pytest.approx(0.0518, abs=5e-4)
+    s, a = 2 * math.pi / 0.8, 0.01
+    for t in np.arange(0.0, 7.2 + 0.5 * DT, DT):  # the learning window, its end included
+        p.feedback(t, made_here(t))
+    ts = np.arange(7.2 + DT, 16.0, DT)
+    got = []
+    for t in ts:
+        p.feedback(t, made_here(t) + a * math.cos(s * t + 0.7))
+        got.append(p.velocity(t + DT) - p.target.velocity(t + DT))
+    amplitude = p.target.sigma / p.target.m1 * a
+    late = ts > 15.2
+    delayed = -amplitude * np.cos(s * (ts - delay) + 0.7)
+    at_once = -amplitude * np.cos(s * ts + 0.7)
+    assert np.abs(np.array(got)[late] - delayed[late]).max() < 0.05 * amplitude
+    assert np.abs(np.array(got)[late] - at_once[late]).max() > 0.3 * amplitude
+
+
 def test_absorbing_paddle_in_a_closed_flume(run_small):
     """With the correction on, the run stays healthy (no particle through the paddle or the
     walls, no NaN: the health check would have stopped it), and the paddle has moved off its

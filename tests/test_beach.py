@@ -7,10 +7,13 @@ from PIL import Image
 from taichi_sph.case.geometry import distance_to_polyline
 from taichi_sph.rundir import load_snapshot
 
-# case 2's beach with a shallower flume (0.2 m) so that it runs in well under a minute
+# case 2's beach with a shallower flume (0.2 m) so that it runs in well under a minute (too
+# short for the absorbing paddle to learn its own waves, so without it; one gauge, so no
+# reflection analysis)
 CASE = ("case2", "numerics.dx=0.01", "geometry.water_depth=0.2", "geometry.height=0.3",
         "geometry.beach_toe=0.8", "wave.H0=0.06", "wave.ramp_periods=1.0", "gauges.x=[0.5]",
-        "case.t_end=1.0", "case.snapshot_every=0.1", "output.vtk=false")
+        "reflection.gauges=[]",
+        "case.t_end=1.0", "case.snapshot_every=0.1", "wave.absorption=none", "output.vtk=false")
 
 
 def test_fluid_stays_above_the_beach(run_small):

@@ -1,5 +1,6 @@
 """The command line: bad input is refused with one line and exit status 2, the pre-flight
-report has the wave numbers, and an interrupted run resumes to the same bits."""
+report has the wave numbers, an interrupted run resumes to the same bits, and a finished run
+can be taken further in time (and only in time)."""
 
 import os
 import signal
@@ -10,6 +11,7 @@ import time
 import numpy as np
 import pytest
 
+from taichi_sph.case.schema import CaseError
 from taichi_sph.cli import main
 from taichi_sph.rundir import load_snapshot
 
@@ -23,7 +25,7 @@ BAD = [
     (["--set", "wave.T=3.0", "--set", "wave.H=0.15", "--set", "gauges.x=[0.3, 1.0]"],
      "wave.H"),  # the paddle's stroke reaches past half the way to the first gauge
     (["--set", "gauges.x=[1.0, 9.0]"], "gauges.x[1]"),  # gauge beyond the end wall
-    (["--set", "absorber.start=7.0"], "absorber.start"),
+    (["--set", "absorber.start=8.0"], "absorber.start"),  # beyond the 7.5 m flume
 ]
 
 
@@ -48,6 +50,28 @@ def test_malformed_case_file(tmp_path, capsys):
     assert "unknown section [flume]" in capsys.readouterr().err
     assert main(["info", "no_such_case", "--no-measure"]) == 2
     assert "unknown case" in capsys.readouterr().err
+
+
+def test_extends_changes_only_what_it_names(tmp_path, capsys):
+    """A preset that ``extends`` a built-in case gets that case's every key except those it
+    gives; a relative path is read from the preset's folder; a cycle is one line, exit 2."""
+    from taichi_sph.case.loading import load_case
+
+    preset = tmp_path / "fine.toml"
+    preset.write_text('extends = "case2"\n[numerics]\ndx = 0.005\n[case]\nt_end = 12.0\n')
+    base, fine = load_case("case2"), load_case(str(preset))
+    assert fine["numerics"]["dx"] == 0.005 and fine["case"]["t_end"] == 12.0
+    assert fine["case"]["name"] == "fine"
+    assert fine["wave"] == base["wave"] and fine["geometry"] == base["geometry"]
+    assert fine["numerics"]["density_diffusion"] == base["numerics"]["density_diffusion"]
+    (tmp_path / "finer.toml").write_text('extends = "fine.toml"\n[numerics]\ndx = 0.004\n')
+    finer = load_case(str(tmp_path / "finer.toml"))
+    assert finer["numerics"]["dx"] == 0.004 and finer["case"]["t_end"] == 12.0
+    (tmp_path / "a.toml").write_text('extends = "b.toml"\n')
+    (tmp_path / "b.toml").write_text('extends = "a.toml"\n')
+    assert main(["info", str(tmp_path / "a.toml"), "--no-measure"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "extends itself" in err
 
 
 def test_preflight_report(capsys, taichi_cpu):
@@ -84,6 +108,14 @@ def test_interrupt_and_resume_is_bitwise(run_small, taichi_cpu, tmp_path):
         np.testing.assert_array_equal(a[key], b[key])
     assert (tmp_path / "whole" / "gauges.csv").read_text() == \
         (tmp_path / "part" / "gauges.csv").read_text()
+    # A finished run goes on to a later t_end; any other change to the case is refused.
+    longer = load_case("stokes", overrides[:-2] + ["case.t_end=0.16", "case.snapshot_every=0.04"])
+    more = run_case(longer, tmp_path / "whole", resume=True, progress=False)
+    assert more["status"] == "completed" and more["t"] == pytest.approx(0.16)
+    assert more["steps"] > whole["steps"] and more["snapshots"][-1]["t"] == pytest.approx(0.16)
+    with pytest.raises(CaseError, match="numerics.alpha"):
+        run_case(load_case("stokes", overrides + ["numerics.alpha=0.05"]), tmp_path / "whole",
+                 resume=True, progress=False)
 
 
 def test_sigterm_checkpoints_and_exits(tmp_path):

@@ -1,5 +1,8 @@
 """The dam break (cases/dambreak.toml): walls hold, mass is conserved, the front runs at a
-physical speed, and two runs give the same bits."""
+physical speed and follows Martin & Moyce's (1952) measured surge front, and two runs give the
+same bits."""
+
+from pathlib import Path
 
 import numpy as np
 
@@ -7,6 +10,10 @@ from taichi_sph.rundir import load_snapshot
 
 G = 9.81
 CASE = ("dambreak", "numerics.dx=0.01", "case.t_end=0.4", "case.snapshot_every=0.05")
+MARTIN_MOYCE = Path(__file__).parent / "data" / "martin_moyce_1952.csv"
+# Martin & Moyce shifted each run's clock so that its front passes Z = 1.44 at T = 1.19
+# (Table 2: "T normalized at this value of Z"); the comparison does the same to ours.
+MM_Z_NORM, MM_T_NORM = 1.44, 1.19
 
 
 def _fronts(out, summary):
@@ -45,6 +52,56 @@ def test_front_speed_is_physical(run_small):
     speed = np.polyfit(t[sel], front[sel], 1)[0]
     ritter = 2 * np.sqrt(G * H)
     assert 0.5 * ritter < speed < 0.85 * ritter, speed / ritter
+
+
+def _martin_moyce():
+    """{series: (T, Z)} from tests/data/martin_moyce_1952.csv (its header says what they are)."""
+    rows = [line.split(",") for line in MARTIN_MOYCE.read_text().splitlines()
+            if line.strip() and not line.startswith("#")]
+    assert rows[0] == ["series", "T", "Z"]
+    data = {}
+    for series, T, Z in rows[1:]:
+        data.setdefault(series, []).append((float(T), float(Z)))
+    return {k: tuple(np.array(v).T) for k, v in data.items()}
+
+
+def test_front_follows_martin_moyce_1952(run_small):
+    """The surge front, as Z = x/a against T = t sqrt(2 g/a) (a the column width, n^2 = 2 as in
+    the experiment), follows Martin & Moyce's (1952) measured front for a = 2.25 in within 5 %
+    in Z from T = 0.84 to 3.33, once our clock is normalised the way theirs was.
+
+    Their release instant was not recorded, so every run's clock was shifted to pass Z = 1.44 at
+    T = 1.19; we shift ours the same way. Our release is instantaneous, theirs was not, so our
+    unshifted front leads: we require the shift to lie in (0, 0.25). Measured at dx = 0.01: shift
+    0.125 (12.6 ms here), unshifted lead +2.3 % to +8.2 %; after the shift the front is within
+    -3.0 % to +0.4 % of Table 2 and -1.0 % to +0.3 % of the Figure 3 digitisation. The 5 %
+    tolerance is that 3.0 % plus 2 %: the two transcriptions of the same experiment differ by up
+    to 2.4 %, the front is a particle centre (dx/2 = 0.025 a behind the true edge, up to 2 % of Z)
+    and is interpolated between 0.05 s snapshots. The 0.25 bound is twice the measured shift,
+    about 20 % of the T = 1.19 the front takes to reach Z = 1.44: a larger shift would mean the
+    early collapse itself is wrong, not the clock. Lethe's VOF dam-break example shifts its front
+    by 0.175. Points before T = 0.8 are left out: the front has moved under 0.25 a (5 particle
+    spacings) there, with a single snapshot in between, so they measure the dx/2 offset and
+    the interpolation rather than the flow."""
+    out, summary, cfg = run_small(*CASE)
+    a, H = cfg["geometry"]["column_width"], cfg["geometry"]["column_height"]
+    assert abs(H / a - 2.0) < 1e-9  # the data are for n^2 = 2
+    t, front = _fronts(out, summary)
+    T, Z = t * np.sqrt(2 * G / a), front / a
+    assert np.all(np.diff(Z) > 0)
+    shift = MM_T_NORM - np.interp(MM_Z_NORM, Z, T)
+    print(f"time-origin shift to pass Z = {MM_Z_NORM} at T = {MM_T_NORM}: {shift:.3f}")
+    data = _martin_moyce()
+    for series in ("table2_a2.25in", "fig3_a2.25in"):
+        Te, Ze = data[series]
+        sel = (Te > 0.8) & (Te <= T[-1])
+        assert sel.sum() >= 5, series
+        raw = np.interp(Te[sel], T, Z) / Ze[sel] - 1
+        err = np.interp(Te[sel], T + shift, Z) / Ze[sel] - 1
+        print(f"{series}: unshifted {raw.min():+.1%} to {raw.max():+.1%}, "
+              f"shifted {err.min():+.1%} to {err.max():+.1%} at T = {np.round(Te[sel], 2)}")
+        assert np.abs(err).max() < 0.05, (series, err)
+    assert 0 < shift < 0.25, shift
 
 
 def test_two_runs_give_identical_bits(run_small, taichi_cpu, tmp_path):

@@ -21,7 +21,6 @@ from taichi_sph.analysis.reflection import (
     harmonic_coefficients,
     mansard_funke,
 )
-from taichi_sph.analysis.stokes import analysis_window
 from taichi_sph.case.loading import validate
 from taichi_sph.case.schema import CaseError
 from taichi_sph.rundir import RunDir, load_summary
@@ -109,14 +108,15 @@ def assert_recovered(block, x1, rel=1e-9):
 def test_two_gauges_exact(tmp_path):
     """Goda & Suzuki: two noise-free gauges a quarter wavelength apart (dl = 0.25 m = 0.253 L)
     give back a_I, a_R and both phases exactly, to 1e-9 relative (round-off: the fit and the
-    separation are exact for a sum of harmonics). The window is the stated rule at the
-    farther gauge, whole periods, and the block is stored in summary.json as returned. The
+    separation are exact for a sum of harmonics). The window is the stated rule: from when
+    the developed waves reflected by the end wall reach the nearer gauge (11.63 s) to the end,
+    whole periods (12-20 s), and the block is stored in summary.json as returned. The
     2nd harmonic (k_2 = 25.15 rad/m, |sin k_2 dl| = 0.005) is too near singular: a note."""
     make_run(tmp_path, (1.0, 1.25))
     block = analyze_reflection(tmp_path)
     assert_recovered(block, 1.0)
-    t0, t1, n = analysis_window(1.25, WAVE, T_END)
-    assert block["window"] == [t0, t1] and block["n_periods"] == n == 17
+    assert block["window"] == pytest.approx([12.0, T_END], abs=1e-9)
+    assert block["n_periods"] == 10
     assert block["method"] == "Goda & Suzuki (1976), 2 gauges"
     assert block["gauges"] == ["g1", "g2"] and block["x"] == [1.0, 1.25]
     assert "note" in block["harmonics"][1] and "a_I" not in block["harmonics"][1]
@@ -180,14 +180,16 @@ def test_noise_statistics(x):
 
 
 def test_noise_in_a_run(tmp_path):
-    """One noisy run (s = 1 mm, 3 gauges): a_I and a_R within 4 sd (sd = 25 um, previous
-    test) of the true values, Kr within (1 + Kr) 4 sd / a_I = 0.0043 (the errors of a_R and of
-    Kr a_I add at worst), and the reported standard error a_se, from the fits' residual rms,
-    within 5 % of sd (the rms of 4000 residuals is known to 1 %)."""
+    """One noisy run (s = 1 mm, 3 gauges, the default window 12-20 s: N_s = 801 samples): a_I
+    and a_R within 4 sd (sd = 33 um by the previous test's formula) of the true values, Kr
+    within (1 + Kr) 4 sd / a_I = 0.0057 (the errors of a_R and of Kr a_I add at worst), and the
+    reported standard error a_se, from the fits' residual rms, within 5 % of sd (the rms of
+    2400 residuals is known to 1.5 %)."""
     make_run(tmp_path, (1.0, 1.2, 1.5), names=("g1", "g2", "g3"), noise=1e-3, seed=3)
     block = analyze_reflection(tmp_path)
     first = block["harmonics"][0]
-    sd = _noise_sd((1.0, 1.2, 1.5), 1361, 1e-3)
+    assert block["window"] == pytest.approx([12.0, 20.0], abs=1e-9)
+    sd = _noise_sd((1.0, 1.2, 1.5), 801, 1e-3)
     assert abs(first["a_I"] - A_I) < 4 * sd and abs(first["a_R"] - A_R) < 4 * sd
     assert block["Kr"] == pytest.approx(A_R / A_I, abs=(1 + A_R / A_I) * 4 * sd / A_I)
     assert first["a_se"] == pytest.approx(sd, rel=0.05)
@@ -271,13 +273,21 @@ def test_short_window_note(tmp_path):
 def test_explicit_window_and_reflection_arrival(tmp_path):
     """The reflected train from the end wall at 3 m is developed at the nearer gauge (1 m)
     from ramp + (3 + 2) m / c_g + 2 T = 11.63 s (over a flat bed the travel-time integral is
-    exact: 1e-9 relative): the default window (from 6.4 s) gets a warning, a window given by
-    the caller from 12 s does not, and is kept whole: 10 periods, 12-20 s (to 1e-12 s)."""
+    exact: 1e-9 relative). A 20 s record holds 10 whole periods after it: the default window
+    is those, 12-20 s, with no warning. A 14 s record holds 2: the window goes back to the
+    developed incident waves (from 6.0 s, 10 periods) and warns that Kr may be too low. A
+    window given by the caller is kept whole: 10 periods, 12-20 s (to 1e-12 s)."""
     make_run(tmp_path, (1.0, 1.25))
     t_refl = 3 * T + (2 * LENGTH - 1.0) / group_velocity(T, D) + 2 * T
     block = analyze_reflection(tmp_path)
     assert block["t_reflected"] == pytest.approx(t_refl, rel=1e-9)
+    assert block["window"] == pytest.approx([12.0, 20.0], abs=1e-9) and not block["warnings"]
+    assert block["window_rule"].startswith("from the arrival of the developed reflected")
+    make_run(tmp_path, (1.0, 1.25), t_end=14.0)
+    block = analyze_reflection(tmp_path)
+    assert block["n_periods"] == 10
     assert any("before the developed reflected waves" in w for w in block["warnings"])
+    make_run(tmp_path, (1.0, 1.25))
     block = analyze_reflection(tmp_path, window=(12.0, 20.0))
     assert block["n_periods"] == 10 and block["window"] == pytest.approx([12.0, 20.0],
                                                                           abs=1e-12)

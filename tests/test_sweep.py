@@ -9,9 +9,11 @@ import pytest
 from taichi_sph.sweep import conditions, parse_grid, run_sweep
 
 # a tiny beach (3000 particles) for 0.1 s: enough to exercise the machinery, not the physics
+# (too short a flume for the absorbing paddle to learn its waves, and one gauge)
 TINY = ["numerics.dx=0.01", "geometry.water_depth=0.2", "geometry.height=0.3",
-        "geometry.beach_toe=1.0", "wave.H0=0.06", "gauges.x=[0.5]", "case.t_end=0.1",
-        "case.snapshot_every=0.05", "output.render=false", "output.vtk=false"]
+        "geometry.beach_toe=1.0", "wave.H0=0.06", "gauges.x=[0.5]", "reflection.gauges=[]",
+        "wave.absorption=none", "case.t_end=0.1", "case.snapshot_every=0.05",
+        "output.render=false", "output.vtk=false"]
 
 
 def test_grid_conditions():

@@ -80,3 +80,21 @@ def test_window_without_developed_waves(tmp_path):
     make_run(tmp_path, H / 2, 0.0, 0.0, [5.0, 5.1, 5.2, 5.3, 5.4])
     out = analyze_velocity_field(tmp_path, windows=[(2.0, 3.0)])
     assert "note" in out["2-3 m"] and "amplitude" not in out["2-3 m"]
+
+
+def test_disorder_of_the_lattice():
+    """The arrangement measure: on the square lattice every particle's nearest neighbour is dx
+    away (nn_spread 0, to round-off 1e-9). Moving the odd columns of the odd rows 0.1 dx
+    towards their left neighbours pairs those rows' particles 0.9 dx apart while the even rows
+    keep 1 dx: half at 0.9, half at 1.0, so nn_spread = 0.05 / 0.95 exactly."""
+    from taichi_sph.analysis.velocity_field import nearest_neighbour_distances
+
+    col, row = np.meshgrid(np.arange(40), np.arange(20))
+    lattice = np.column_stack([col.ravel() * DX, row.ravel() * DX])
+    nn = nearest_neighbour_distances(lattice, lattice) / DX
+    assert np.abs(nn - 1).max() < 1e-9
+    moved = lattice.copy()
+    moved[((col % 2 == 1) & (row % 2 == 1)).ravel(), 0] -= 0.1 * DX
+    nn = nearest_neighbour_distances(moved, moved) / DX
+    assert nn.min() == pytest.approx(0.9, rel=1e-9)
+    assert nn.std() / nn.mean() == pytest.approx(0.05 / 0.95, rel=1e-9)

@@ -73,13 +73,14 @@ Window rule. From the time the developed waves reach the farthest named gauge, b
 ``stokes.analysis_window``'s rule (ramp_periods T + x / c_g + 2 T), to the last sample,
 trimmed to a whole number n of periods keeping the last ones; fewer than 4 periods
 (``MIN_PERIODS``) give a note instead of numbers. A window passed by the caller is trimmed to
-whole periods the same way (its end kept). The rule does not wait for the reflected waves:
-``t_reflected`` estimates when the developed reflected train has reached every named gauge,
-ramp_periods T + tau(x_r) + (tau(x_r) - tau(x_near)) + 2 T at the gauge nearest the paddle,
-with tau(x) the linear group-velocity travel time over the bed from the paddle
-(``surf_profiles.developed_start``, the local depth) and x_r the still-water shoreline of a
-beach (else the end of the bed), the far end of the reflector; a window that starts earlier
-gets a warning, as its Kr is too low.
+whole periods the same way (its end kept). ``t_reflected`` estimates when the developed
+reflected train has reached every named gauge, ramp_periods T + tau(x_r) + (tau(x_r) -
+tau(x_near)) + 2 T at the gauge nearest the paddle, with tau(x) the linear group-velocity
+travel time over the bed from the paddle (``surf_profiles.developed_start``, the local depth)
+and x_r the still-water shoreline of a beach (else the end of the bed), the far end of the
+reflector. When the record holds at least ``MIN_PERIODS`` periods after t_reflected, the
+window starts there instead (a Kr measured before the reflected waves are all there is too
+low); otherwise the window above is kept and gets a warning saying so.
 
 Battjes (1974, "Surf similarity", Proc. 14th ICCE, pp. 466-480) found, after Miche, that a
 plane beach reflects a fraction Kr = 0.1 xi0^2 of the incident height, capped at 1, with
@@ -329,7 +330,13 @@ def analyze_reflection(run_dir, window=None) -> dict | None:
     if missing:
         raise ValueError(f"reflection gauge(s) {', '.join(missing)} not in gauges.csv")
     t_last = float(t[-1]) if len(t) else 0.0
+    t_refl, x_r = reflected_arrival(summary, min(x))
     t0, t1, n, rule = reflection_window(max(x), wave, t_last, window)
+    if window is None and t_refl is not None and t_refl > t0 \
+            and t_last - t_refl >= MIN_PERIODS * T - 1e-9:
+        t0, t1, n, _ = reflection_window(max(x), wave, t_last, (t_refl, t_last))
+        rule = ("from the arrival of the developed reflected waves at the nearest gauge to "
+                "the end of the record, whole periods")
     block = {"gauges": names, "x": x, "method": method_name(len(names)), "window": [t0, t1],
              "n_periods": n, "window_rule": rule}
     harmonics, note = _separate_records(t, eta, [column[g] for g in names], x, names, wave,
@@ -346,7 +353,6 @@ def analyze_reflection(run_dir, window=None) -> dict | None:
     if harmonics:
         block["harmonics"] = harmonics
     warnings = [warning] if warning else []
-    t_refl, x_r = reflected_arrival(summary, min(x))
     if t_refl is not None:
         block["t_reflected"] = t_refl
         if t0 < t_refl - 1e-9:

@@ -16,43 +16,51 @@ from scipy.spatial import cKDTree
 
 from ..sph.kernel_numpy import KAPPA, cubic_spline
 
-
-def _phi(x, ys, near, dx, h):
-    """Fluid fraction at (x, y) for each y in ys, from the particles ``near`` x."""
-    r = np.hypot(x - near[:, 0][None, :], ys[:, None] - near[:, 1][None, :])
-    return dx * dx * cubic_spline(r, h).sum(axis=1)
+#: Most grid points of one fluid-fraction evaluation in ``free_surface`` (bounds its memory).
+CHUNK_POINTS = 40_000
 
 
 def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
     """Height y of the free surface above each x in xs [m]; NaN where the column is dry.
 
-    The column is scanned at dy = dx/2 (phi varies on the kernel's scale 2h = 2.6 dx), then
-    the crossing is resolved at dx/16 inside the bracketing step and interpolated linearly.
+    The columns are scanned at dy = dx/2 (phi varies on the kernel's scale 2h), all at once on
+    one grid per chunk of columns; then each crossing is resolved at dx/16 inside its
+    bracketing step and interpolated linearly.
     """
+    pos = np.asarray(pos, float).reshape(-1, 2)
     pos = pos[np.isfinite(pos).all(axis=1)]
     xs = np.atleast_1d(np.asarray(xs, float))
     out = np.full(len(xs), np.nan)
-    coarse, fine = dx / 2, dx / 16
-    order = np.argsort(pos[:, 0])
-    px = pos[order, 0]
-    for n, x in enumerate(xs):
-        lo, hi = np.searchsorted(px, [x - 2 * h, x + 2 * h])
-        near = pos[order[lo:hi]]
-        if len(near) == 0:
+    if not len(pos) or not len(xs):
+        return out
+    coarse, fine, R = dx / 2, dx / 16, KAPPA * h
+    order = np.argsort(xs)
+    ys_all = np.arange(pos[:, 1].min(), pos[:, 1].max() + R + coarse, coarse)
+    per_chunk = max(1, CHUNK_POINTS // len(ys_all))
+    for start in range(0, len(xs), per_chunk):
+        cols = order[start:start + per_chunk]
+        xc = xs[cols]
+        near = pos[(pos[:, 0] >= xc.min() - R) & (pos[:, 0] <= xc.max() + R)]
+        if not len(near):
             continue
-        ys = np.arange(near[:, 1].min(), near[:, 1].max() + 2 * h + coarse, coarse)
-        phi = _phi(x, ys, near, dx, h)
-        wet = np.flatnonzero(phi >= 0.5)
-        if len(wet) == 0:
+        ys = ys_all[(ys_all >= near[:, 1].min() - coarse)
+                    & (ys_all <= near[:, 1].max() + R + coarse)]
+        phi = fluid_fraction(near, dx, h, xc, ys)  # [len(ys), len(xc)]
+        wet = phi >= 0.5
+        first_wet = np.argmax(wet, axis=0)
+        above = ~wet & (np.arange(len(ys))[:, None] > first_wet[None, :])
+        k = np.argmax(above, axis=0)  # first dry level above the connected column
+        ok = wet.any(axis=0) & above.any(axis=0)
+        if not ok.any():
             continue
-        below = wet[0] + np.flatnonzero(phi[wet[0]:] < 0.5)
-        if len(below) == 0:
-            continue
-        k = below[0]  # first dry level above the connected column: refine the crossing
-        yf = ys[k - 1] + fine * np.arange(9)
-        pf = _phi(x, yf, near, dx, h)
-        j = max(int(np.argmax(pf < 0.5)), 1)
-        out[n] = yf[j - 1] + fine * (pf[j - 1] - 0.5) / (pf[j - 1] - pf[j])
+        y_lo = ys[k[ok] - 1]
+        yf = y_lo[None, :] + fine * np.arange(9)[:, None]  # [9, n]: the bracketing step
+        pts = np.column_stack([np.broadcast_to(xc[ok], yf.shape).ravel(), yf.ravel()])
+        pf = fluid_fraction_at(pts, near, dx, h).reshape(yf.shape)
+        j = np.maximum(np.argmax(pf < 0.5, axis=0), 1)
+        n = np.arange(pf.shape[1])
+        p0, p1 = pf[j - 1, n], pf[j, n]
+        out[cols[ok]] = yf[j - 1, n] + fine * (p0 - 0.5) / (p0 - p1)
     return out
 
 

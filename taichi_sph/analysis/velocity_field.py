@@ -17,7 +17,14 @@ fit is linear in (a cos phi, a sin phi). Two numbers come out per window:
   second order the bound harmonic adds to u only near the surface, above the fitted layer);
 * ``noise`` = rms |u_particle - u_fit| / U, U = (H/2) sigma coth(kd) the orbital velocity
   amplitude of the target wave at the still-water level: the scatter of the particles about
-  the fitted wave (0 for a perfectly smooth field).
+  the fitted wave (0 for a perfectly smooth field);
+
+and one number of the particle arrangement, the disorder the noise comes with:
+
+* ``nn_spread`` = std / mean of each fitted particle's distance to its nearest fluid
+  neighbour (0 on the initial square lattice; 0.52 for points thrown at random, whose
+  nearest-neighbour distance is Rayleigh-distributed, sqrt(4 / pi - 1); a liquid-like SPH
+  arrangement lies in between); ``nn_min`` the smallest such distance over dx (clumping).
 
 The time window of a flume window [x0, x1) starts when developed waves reach x1 (the ramp, the
 travel at the group velocity and two periods of transients: ``stokes.analysis_window``'s
@@ -31,6 +38,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from ..rundir import RunDir, load_snapshot, load_summary
 from ..sph.kinds import Kind
@@ -58,17 +66,25 @@ def fit_orbital_velocity(x, y, t, u, v, k, sigma, d):
     return math.hypot(c, s), math.atan2(s, c), math.sqrt(np.mean(res**2))
 
 
+def nearest_neighbour_distances(fluid, chosen):
+    """Distance from each point of ``chosen`` (a subset of ``fluid``) to its nearest other
+    point of ``fluid``."""
+    dist, _ = cKDTree(fluid).query(chosen, k=2)
+    return dist[:, 1]
+
+
 def analyze_velocity_field(run_dir, windows=None) -> dict:
     """Fit the orbital velocities in each 1-m window of a flume run (or the given
     [(x0, x1), ...]); writes summary["velocity_field"] and returns it: per window
-    {x, t, n_snapshots, n_samples, amplitude, amplitude_ratio, phase, noise} or {x, note}."""
+    {x, t, n_snapshots, n_samples, amplitude, amplitude_ratio, phase, noise, nn_spread, nn_min}
+    or {x, note}."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     wave = summary["wave"]
     T, d, H = float(wave["T"]), float(wave["d"]), float(wave["H"])
     k, sigma = wavenumber(T, d), angular_frequency(T)
     U = 0.5 * H * sigma / math.tanh(k * d)  # orbital velocity amplitude at the surface
-    h = float(summary["h"])
+    h, dx = float(summary["h"]), float(summary["dx"])
     y_top = d - H / 2 - 2 * h
     if windows is None:
         end = (summary.get("beach") or {}).get("toe") or (summary.get("absorber") or {}).get(
@@ -88,20 +104,22 @@ def analyze_velocity_field(run_dir, windows=None) -> dict:
         cols = []
         for e in chosen:
             s = load_snapshot(e["path"])
-            sel = ((s["kind"] == Kind.FLUID) & (s["pos"][:, 0] >= x0) & (s["pos"][:, 0] < x1)
-                   & (s["pos"][:, 1] < y_top))
+            fluid = s["kind"] == Kind.FLUID
+            pos, vel = s["pos"][fluid], s["vel"][fluid]
+            sel = (pos[:, 0] >= x0) & (pos[:, 0] < x1) & (pos[:, 1] < y_top)
             if sel.sum() >= MIN_PARTICLES:
-                p, vel = s["pos"][sel], s["vel"][sel]
-                cols.append((p[:, 0], p[:, 1], np.full(sel.sum(), e["t"]), vel[:, 0],
-                             vel[:, 1]))
+                p, w = pos[sel], vel[sel]
+                cols.append((p[:, 0], p[:, 1], np.full(sel.sum(), e["t"]), w[:, 0], w[:, 1],
+                             nearest_neighbour_distances(pos, p)))
         if len(cols) < MIN_SNAPSHOTS:
             out[key] = {"x": [x0, x1], "t": [t0, t1], "note": "too few particles below "
                         "the troughs"}
             continue
-        x, y, t, u, v = (np.concatenate(c) for c in zip(*cols))
+        x, y, t, u, v, nn = (np.concatenate(c) for c in zip(*cols))
         a, phi, rms = fit_orbital_velocity(x, y, t, u, v, k, sigma, d)
         out[key] = {"x": [x0, x1], "t": [t0, t1], "n_snapshots": len(cols),
                     "n_samples": int(len(u)), "amplitude": a, "amplitude_ratio": a / (H / 2),
-                    "phase": phi, "rms_residual": rms, "noise": rms / U}
+                    "phase": phi, "rms_residual": rms, "noise": rms / U,
+                    "nn_spread": float(nn.std() / nn.mean()), "nn_min": float(nn.min() / dx)}
     RunDir(run_dir).update_summary(velocity_field=out)
     return out

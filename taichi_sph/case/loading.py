@@ -126,11 +126,36 @@ def validate(raw: dict) -> dict:
 def load_case(name_or_path: str, overrides: list[str] = ()) -> dict:
     """Read a case file, apply ``--set`` overrides, validate; return the full config."""
     path = resolve_case_path(name_or_path)
-    try:
-        raw = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as err:
-        raise CaseError(f"case file '{path}' is not valid TOML: {err}") from None
+    raw = _read_raw(path)
     for assignment in overrides:
         apply_override(raw, assignment)
     raw.setdefault("case", {}).setdefault("name", path.stem)
     return validate(raw)
+
+
+def _read_raw(path: Path, seen: tuple = ()) -> dict:
+    """A case file's tables; a file that says ``extends = "NAME"`` (a built-in case or a path)
+    starts from that case's tables and changes only the keys it gives (a preset, such as a
+    finer resolution of a built-in case, that repeats nothing)."""
+    path = path.resolve()
+    if path in seen:
+        raise CaseError(f"case file '{path}' extends itself (through {seen[-1].name})")
+    try:
+        raw = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError(f"case file '{path}' is not valid TOML: {err}") from None
+    base = raw.pop("extends", None)
+    if base is None:
+        return raw
+    if not isinstance(base, str):
+        raise CaseError(f"field 'extends' = {base!r} in '{path}': must be a case name or path")
+    if base not in builtin_cases() and not Path(base).is_absolute():
+        base = str(path.parent / base)  # a path relative to the file that names it
+    merged = _read_raw(resolve_case_path(base), seen + (path,))
+    merged.get("case", {}).pop("name", None)  # the preset is a case of its own
+    for section, values in raw.items():
+        if isinstance(values, dict) and isinstance(merged.get(section), dict):
+            merged[section].update(values)
+        else:
+            merged[section] = values
+    return merged

@@ -68,6 +68,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "u_ref": Key(float, 0.0, "reference (largest expected) speed; 0 = from the geometry",
                      "m/s", lo=0.0),
         "alpha": Key(float, 0.02, "artificial viscosity alpha (eq. 9)", lo=0.0, hi=1.0),
+        "nu": Key(float, 0.0, "laminar kinematic viscosity (Morris 1997; 0 = none)", "m^2/s",
+                  lo=0.0, hi=0.01),
         "xsph_eps": Key(float, 0.5, "XSPH epsilon", lo=0.0, hi=1.0),
         "artificial_pressure": Key(bool, True, "Monaghan (2000) tensile-instability term"),
         "density_diffusion": Key(str, "none", "density diffusion term",

@@ -8,6 +8,9 @@ from ..waves.wavemaker import PistonWavemaker
 
 #: the periods after the ramp before the absorbing paddle starts learning its reference
 SETTLE_PERIODS = 1.0
+#: where the absorbing paddle measures the surface, in front of it [h]: the kernel sum of the
+#: gauge is not cut by the paddle there
+MEASURE_AHEAD_H = 2.0
 
 
 def wave_height(cfg: dict) -> float:
@@ -26,7 +29,9 @@ def wavemaker(cfg: dict) -> PistonWavemaker | AbsorbingPaddle | None:
                              ramp_periods=w["ramp_periods"], order=w["order"])
     if w["absorption"] != "active":
         return target
-    return AbsorbingPaddle(target, learning_window(cfg), cfg["gauges"]["every"])
+    h = cfg["numerics"]["h_over_dx"] * cfg["numerics"]["dx"]
+    return AbsorbingPaddle(target, learning_window(cfg), cfg["gauges"]["every"],
+                           ahead=MEASURE_AHEAD_H * h)
 
 
 def first_reflector(cfg: dict) -> float:

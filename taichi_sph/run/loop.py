@@ -16,6 +16,8 @@ import numpy as np
 
 from ..analysis.surface import free_surface, wall_force
 from ..case import geometry
+from ..case.loading import validate
+from ..case.schema import CaseError
 from ..case.wave import wave_info, wavemaker
 from ..rundir import GaugeWriter, RunDir
 from .checkpoint import StopFlag, restore, write_checkpoint
@@ -25,6 +27,20 @@ from .progress import Progress
 WARMUP_STEPS = 25  # steps compiled and warmed up before the run-time estimate is measured
 
 
+def _check_same_case(stored: dict, cfg: dict, where: str = ""):
+    """A run resumes only with the case it was started with; case.t_end alone may change."""
+    for key in sorted(set(stored) | set(cfg)):
+        field = f"{where}{key}"
+        if field == "case.t_end":
+            continue
+        old, new = stored.get(key), cfg.get(key)
+        if isinstance(old, dict) and isinstance(new, dict):
+            _check_same_case(old, new, f"{field}.")
+        elif old != new:
+            raise CaseError(f"--resume: {field} = {new!r} differs from the run's {old!r} "
+                            "(only case.t_end may change when a run is resumed)")
+
+
 def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | None = None,
              stop_after_steps: int | None = None) -> dict:
     """Run a validated case into run directory ``out``; return its summary. The analysis,
@@ -32,6 +48,8 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
     from ..sph.solver import Solver
 
     rd = RunDir(out)
+    if resume and rd.checkpoint.exists():
+        _check_same_case(validate(rd.read_case()), cfg)  # defaults of newer keys filled in
     setup, motion = geometry.build(cfg), wavemaker(cfg)
     solver = Solver(setup, cfg, motion)
     c, out_cfg = cfg["case"], cfg["output"]
@@ -39,6 +57,11 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
     fluid_mass0 = math.fsum(solver.ps.m.to_numpy()[:solver.ps.n_fluid])  # exact, any order
     if resume and rd.checkpoint.exists():
         summary, counters = restore(rd, solver)
+        if c["t_end"] < solver.t - 1e-9:
+            raise CaseError(f"--resume: case.t_end = {c['t_end']:g} s is before the "
+                            f"checkpoint's t = {solver.t:g} s")
+        summary["t_end"] = c["t_end"]  # a finished run can be resumed to go on further
+        rd.write_case(cfg)
     else:
         rd.create()
         rd.write_case(cfg)
@@ -179,7 +202,7 @@ class Recorder:
             F = wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)
             self.paddle.write(t, (X, float(self.motion.velocity(t)), F))
         if hasattr(self.motion, "feedback"):  # an absorbing paddle: the surface in front of it
-            eta = free_surface(x, s.dx, [X + 2 * s.h], h=s.h)[0] - self.swl
+            eta = free_surface(x, s.dx, [X + self.motion.ahead], h=s.h)[0] - self.swl
             self.motion.feedback(t, float(eta))
 
 

@@ -29,7 +29,7 @@ from .kinds import Kind
 from .neighbours import REORDER_EVERY, NeighbourGrid
 from .particles import Particles
 from .shifting import shift
-from .viscosity import PHI2_OVER_H2, artificial_viscosity
+from .viscosity import PHI2_OVER_H2, artificial_viscosity, laminar_viscosity
 from .xsph import xsph
 
 if TYPE_CHECKING:
@@ -50,7 +50,7 @@ class Solver:
         self.rho0, self.g = RHO0, g
         self.c0 = num["c0_factor"] * setup.u_ref
         self.B = eos.tait_B(self.c0, self.rho0)
-        self.alpha, self.eps = num["alpha"], num["xsph_eps"]
+        self.alpha, self.nu, self.eps = num["alpha"], num["nu"], num["xsph_eps"]
         self.artificial_pressure = num["artificial_pressure"]
         self.kernel = num["kernel"]
         self.W_and_grad_W = kernel.KERNELS[self.kernel]
@@ -132,9 +132,13 @@ class Solver:
                 if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
                     u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
             u_dot_r = u_ij.dot(r_ij)
+            inv_rhobar = 2.0 / (ps.rho[i] + ps.rho[j])
             if ti.static(self.alpha > 0.0):
-                P += artificial_viscosity(u_dot_r, 2.0 / (ps.rho[i] + ps.rho[j]), inv_r2_phi2,
-                                          self.alpha, self.h, self.c0)  # eq. 9
+                P += artificial_viscosity(u_dot_r, inv_rhobar, inv_r2_phi2, self.alpha, self.h,
+                                          self.c0)  # eq. 9
+            if ti.static(self.nu > 0.0):
+                acc.a += laminar_viscosity(u_ij, r_ij.dot(gW), ps.m[j], inv_rhobar,
+                                           inv_r2_phi2, self.nu)
             acc.a -= ps.m[j] * P * gW
             acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
         elif r2 < self.lj_r0**2:  # a wall or paddle particle
@@ -200,10 +204,11 @@ class Solver:
             if ti.static(self.shifting):
                 ps.x[i] += shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
         # dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
-        # DualSPHysics; docs/references.md 4.7)
+        # DualSPHysics; docs/references.md 4.7), and at most 0.125 h^2 / nu (Morris 1997, 4.12)
         dt_force = ti.sqrt(self.h / ti.max(self.a_max[None], 1e-12))
         dt_cv = self.h / (self.c0 + self.h * self.mu_max[None])
-        return self.cfl * ti.min(dt_force, dt_cv)
+        return ti.min(self.cfl * ti.min(dt_force, dt_cv),
+                      0.125 * self.h**2 / ti.max(self.nu, 1e-12))
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance by one time step (at most dt_max); returns the dt taken."""

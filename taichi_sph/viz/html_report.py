@@ -81,6 +81,8 @@ FIGURES = (("stokes.png", "Generated waves at the gauges against 2nd-order Stoke
            ("reflection.png", "Incident and reflected waves separated at the reflection "
             "gauges"),
            ("runup.png", "Run-up: the shoreline's height above still water"),
+           ("surf_strip.png", "The breaker's moments: steep face, overturn, touchdown, "
+            "splash-up, second jet (as found)"),
            ("profiles.png", "Free-surface profiles"),
            ("vectors.png", "Velocity vectors"))
 

@@ -161,17 +161,24 @@ def plot_velocity_vectors(run_dir, t: float, path, *, zoom=None, stride: int = 1
     return result
 
 
+def break_point(summary: dict) -> dict | None:
+    """The break point the figures show: the one the breaker analysis names (``figures_use``),
+    else the maximum-height point; None if the analysis found neither."""
+    breaker = summary.get("breaker") or {}
+    for b in (breaker.get(breaker.get("figures_use", ""), {}), breaker.get("max_height", {})):
+        if b.get("x_b") is not None:
+            return b
+    return None
+
+
 def breaker_figures(run_dir) -> list[Path]:
     """profiles.png (Figs. 5-7: profiles from T/2 before to T/2 after breaking) and
     vectors.png (Fig. 8: the breaker T/8 after it breaks) of an analysed beach run, at the
     break point that summary.json's breaker analysis gives; none if it found no break."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
-    breaker = summary.get("breaker") or {}
-    b = breaker.get(breaker.get("figures_use", ""), {})
-    if b.get("x_b") is None:
-        b = breaker.get("max_height", {})
-    if b.get("x_b") is None:
+    b = break_point(summary)
+    if b is None:
         return []
     T, d = summary["wave"]["T"], summary["wave"]["d"]
     beach = summary["beach"]
@@ -187,14 +194,12 @@ def breaker_figures(run_dir) -> list[Path]:
 def surf_zone_frames(run_dir, fps: float = 20) -> dict | None:
     """Frames and a GIF zoomed on the surf zone (``surf/NNNNN.png``, ``surf.gif``): from one
     local wavelength seaward of the break point to beyond the run-up limit, from 1.5 T before
-    breaking to the end, on one fixed |u| scale; None if the analysis found no break point."""
+    breaking to the end, on one fixed |u| scale, and ``surf_strip.png``, the frames of the
+    breaker's moments stacked (``strip_times``); None if the analysis found no break point."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
-    breaker = summary.get("breaker") or {}
-    b = breaker.get(breaker.get("figures_use", ""), {})
-    if b.get("x_b") is None:
-        b = breaker.get("max_height", {})
-    if b.get("x_b") is None:
+    breaker, b = summary.get("breaker") or {}, break_point(summary)
+    if b is None:
         return None
     from ..waves.theory import wavelength
     from .frames import render_run
@@ -205,5 +210,33 @@ def surf_zone_frames(run_dir, fps: float = 20) -> dict | None:
     runup = summary.get("runup") or {}
     x1 = max(runup.get("x") or 0.0, b["x_b"]) + 0.5 * H0 / float(summary["beach"]["slope"])
     zoom = (x0, x1, swl - 2.5 * H0, swl + 2.5 * H0)
-    return render_run(run_dir, zoom=zoom, fps=fps, t_range=(b["t_b"] - 1.5 * T, np.inf),
+    info = render_run(run_dir, zoom=zoom, fps=fps, t_range=(b["t_b"] - 1.5 * T, np.inf),
                       name="surf")
+    info["strip"] = breaker_strip(info, strip_times(breaker, b["t_b"], T),
+                                  run_dir / "surf_strip.png")
+    return info
+
+
+def strip_times(breaker: dict, t_b: float, T: float) -> list[float]:
+    """The moments of a breaker that the strip shows: the steep face, the overturn, the
+    jet's touchdown, the splash-up and the second jet, as far as the analysis found them
+    (summary.json breaker.evidence); else from T/4 before to 3T/8 after breaking."""
+    ev = breaker.get("evidence") or {}
+    events = [(ev.get("steep_face") or {}).get("t"), t_b, ev.get("t_touchdown"),
+              (ev.get("splash_up") or {}).get("t"), (ev.get("second_jet") or {}).get("t")]
+    events = sorted({round(float(t), 6) for t in events if t is not None and t >= t_b - T})
+    if len(events) >= 3:
+        return events
+    return [t_b + f * T for f in (-0.25, 0.0, 0.125, 0.25, 0.375)]
+
+
+def breaker_strip(frames: dict, times, path) -> Path:
+    """The rendered frames (``render_run``'s result) nearest to ``times``, stacked top to
+    bottom into one picture: a breaker's history at a glance."""
+    from PIL import Image
+
+    t = np.asarray(frames["times"], float)
+    picked = sorted({int(np.argmin(np.abs(t - ti))) for ti in times})
+    images = [np.asarray(Image.open(frames["frames"][i]).convert("RGB")) for i in picked]
+    Image.fromarray(np.vstack(images)).save(path, format="PNG")
+    return Path(path)

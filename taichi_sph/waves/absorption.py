@@ -13,12 +13,19 @@ absorption of Schaffer & Klopman (2000) for a narrow band around sigma, the form
 AWAS uses (Altomare et al. 2017), docs/references.md 1.6.
 
 eta_R is what the paddle sees beyond what it makes. We take the surface elevation eta_m
-measured 2h in front of the paddle (where the kernel sum is not cut by it) and subtract the
+measured a distance s = 2h in front of the paddle (where the kernel sum is not cut by it) and
+subtract the
 elevation the paddle made there before any wave came back: one period of eta_m, averaged over
 the periods between the end of the ramp (plus one period) and the first return of reflected
 waves, as a periodic reference. This subtracts the evanescent modes and whatever the SPH paddle
 makes differently from theory, which a theoretical reference would leave in eta_R and the
 paddle would then try to cancel. Before the reference is complete nothing is corrected.
+
+A returning wave passes the measuring point s / c before it reaches the paddle (c = sigma / k,
+the phase speed): the correction uses eta_R measured that much earlier, so that it meets the
+wave at the paddle in phase. Used at once, it would lead the wave by k s (0.4 rad at
+dx = 0.016 m) and leave a fifth of the reflection in the flume (the residual of a phase
+error phi is 2 sin(phi / 2) of it).
 
 Two filters keep the paddle in place: eta_R has its mean over the last period removed (a
 set-down or a slow seiche would otherwise push the paddle steadily one way; the correction
@@ -42,11 +49,15 @@ class AbsorbingPaddle:
     plus the correction, and ``feedback`` gives it each new measurement.
 
     t_learn = (t0, t1): the window whose periods make the reference elevation at the paddle
-    (after the ramp, before reflected waves come back).
+    (after the ramp, before reflected waves come back); ahead: the distance s in front of
+    the paddle where the surface is measured [m].
     """
 
-    def __init__(self, target, t_learn: tuple[float, float], dt_sample: float):
+    def __init__(self, target, t_learn: tuple[float, float], dt_sample: float,
+                 ahead: float = 0.0):
         self.target = target
+        self.ahead = float(ahead)
+        self.delay = self.ahead * target.k / target.sigma  # s / c
         self.gain = target.sigma / target.m1
         self.t_learn = (float(t_learn[0]), float(t_learn[1]))
         self.dt_sample = float(dt_sample)
@@ -104,7 +115,8 @@ class AbsorbingPaddle:
         if not full:  # a period of eta_R first, so that its mean is the mean
             self.U_next = self.U_k
             return
-        eta_R -= np.mean([e for _, e in self.recent])
+        tr, er = np.array(self.recent).T
+        eta_R = np.interp(t - self.delay, tr, er) - er.mean()  # as it reaches the paddle
         self.U_next = -self.gain * eta_R - self.X_k / (DRIFT_PERIODS * self.T)
 
     def state(self) -> dict:
