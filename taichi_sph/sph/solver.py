@@ -138,7 +138,7 @@ class Solver:
                                           self.c0)  # eq. 9
             if ti.static(self.nu > 0.0):
                 acc.a += laminar_viscosity(u_ij, r_ij.dot(gW), ps.m[j], inv_rhobar,
-                                           inv_r2_phi2, self.nu)
+                                           inv_r2_phi2, self.nu)  # docs/references.md 4.12
             acc.a -= ps.m[j] * P * gW
             acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
         elif r2 < self.lj_r0**2:  # a wall or paddle particle
