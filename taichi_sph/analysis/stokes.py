@@ -68,6 +68,7 @@ from ..sph.kinds import Kind
 from ..waves.theory import (
     angular_frequency,
     group_velocity,
+    reflected_return_time,
     stokes2_amplitudes,
     stokes2_eta,
     third_order_wavenumber,
@@ -117,9 +118,7 @@ def reflection_free_end(x, summary) -> float:
     reflectors = [float(r) for r in reflectors if r]
     if not reflectors:
         return math.inf
-    x_r = min(reflectors)
-    return 0.5 * float(wave.get("ramp_periods", 0.0)) * T \
-        + (2 * x_r - float(x)) / group_velocity(T, d)
+    return reflected_return_time(x, min(reflectors), T, d, wave.get("ramp_periods", 0.0))
 
 
 def analysis_window(x, wave, t_last, t_stop=math.inf):

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..waves.absorption import AbsorbingPaddle
-from ..waves.theory import group_velocity, shoaling_coefficient, wavelength, wavenumber
+from ..waves.theory import reflected_return_time, shoaling_coefficient, wavelength, wavenumber
 from ..waves.wavemaker import PistonWavemaker
 
 #: the periods after the ramp before the absorbing paddle starts learning its reference
@@ -47,9 +47,8 @@ def learning_window(cfg: dict) -> tuple[float, float]:
     end of the ramp plus ``SETTLE_PERIODS`` to the return of the ramp's middle from the first
     reflector at the group velocity (the rule of analysis.stokes.reflection_free_end)."""
     w, d = cfg["wave"], cfg["geometry"]["water_depth"]
-    T = w["T"]
-    back = 0.5 * w["ramp_periods"] * T + 2 * first_reflector(cfg) / group_velocity(T, d)
-    return (w["ramp_periods"] + SETTLE_PERIODS) * T, back
+    back = reflected_return_time(0.0, first_reflector(cfg), w["T"], d, w["ramp_periods"])
+    return (w["ramp_periods"] + SETTLE_PERIODS) * w["T"], back
 
 
 def paddle_travel(cfg: dict) -> float:

@@ -176,6 +176,14 @@ def group_velocity(T, d, g=G):
     return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(k * float(d))))
 
 
+def reflected_return_time(x, x_reflector, T, d, ramp_periods):
+    """When waves the paddle sends out, reflected at x_reflector, are back at x [s]: the middle
+    of the start-up ramp (waves of half the height) leaves the paddle at ramp_periods T / 2 and
+    travels out and back at the linear group velocity at depth d."""
+    return 0.5 * float(ramp_periods) * float(T) \
+        + (2.0 * float(x_reflector) - float(x)) / group_velocity(T, d)
+
+
 def biesel_height_to_stroke(k, d):
     """Biesel piston transfer function H/S [-] = Hughes' m1 (docs/references.md 1.3).
 
