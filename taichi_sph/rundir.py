@@ -15,7 +15,7 @@ import tomli_w
 
 from .case.loading import read_toml
 
-FORMAT_VERSION = 2  # 2: paddle.csv (the paddle's motion and force) beside gauges.csv
+FORMAT_VERSION = 3  # 2: paddle.csv beside gauges.csv; 3: an absorbing paddle's eta_s, eta_R in it
 
 
 def atomic_write(path: Path, write) -> None:
@@ -132,7 +132,8 @@ class RunDir:
 class GaugeWriter:
     """Appends samples of a time series to a CSV file as a run goes: a header
     ``t,<name>,...``, then one row per sample (gauges.csv: eta in metres above still water at
-    each gauge; paddle.csv: X [m], U [m/s], F [N/m])."""
+    each gauge; paddle.csv: X [m], U [m/s], F [N/m], and for an absorbing paddle eta_s and
+    eta_R [m])."""
 
     def __init__(self, path, names, append=False):
         self.path = Path(path)

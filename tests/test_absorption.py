@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from taichi_sph.waves.absorption import AbsorbingPaddle
+from taichi_sph.waves.theory import piston_evanescent_gain
 from taichi_sph.waves.wavemaker import PistonWavemaker
 
 DT = 0.01  # the gauges' sampling interval, at which the paddle gets its measurements
@@ -33,30 +34,52 @@ def test_no_correction_before_it_has_learned():
     assert p.learned
 
 
+def in_front_of_the_paddle(p, s_gauge, t_end, a=0.01, phi=0.7, set_down=0.003):
+    """The paddle p in a linear model of the water in front of it, fed back as in a run.
+
+    A returning wave eta_in(0, t) = a cos(sigma t + phi) comes in; the paddle, a wall that
+    also moves by its correction (X_c, U_c), sends back the residual R(0, t) = eta_in(0, t) +
+    (m1 / sigma) U_c(t) (its linear transfer, docs/references.md 1.3), which would be 0 for a
+    perfect absorber. At the measuring point s_gauge the paddle sees its own learned waves,
+    the returning wave s / c before it reaches the paddle, the residual s / c after it left,
+    the evanescent modes of its correction G(s) X_c (docs/references.md 1.5) and a set-down.
+    Returns the times after learning and the residual R(0, t) there."""
+    tg = p.target
+    c = tg.sigma / tg.k
+    G = piston_evanescent_gain(tg.T, tg.d, s_gauge)
+    for t in np.arange(0.0, p.t_learn[1] + 0.5 * DT, DT):
+        p.feedback(t, made_here(t))
+    ts = np.arange(p.t_learn[1] + DT, t_end, DT)
+    eta_in = a * np.cos(tg.sigma * ts + phi)
+    R = []
+    for i, t in enumerate(ts):
+        R_s = np.interp(t - s_gauge / c, ts[:i], R) if i else 0.0
+        eta_in_s = a * math.cos(tg.sigma * (t + s_gauge / c) + phi)
+        X_c = p.position(t) - tg.position(t)
+        p.feedback(t, made_here(t) + eta_in_s + R_s + G * X_c - set_down)
+        U_c = p.velocity(t) - tg.velocity(t)
+        R.append(eta_in[i] + tg.m1 / tg.sigma * U_c)
+    return ts, np.array(R)
+
+
+def residual_amplitude(ts, R, t_from):
+    """Amplitude [m] of the first harmonic of R over t >= t_from."""
+    late = ts >= t_from
+    return 2.0 * abs(np.mean(R[late] * np.exp(1j * 2 * math.pi / 0.8 * ts[late])))
+
+
 def test_correction_cancels_a_returning_wave():
-    """After learning, a returning wave eta_R = a cos(sigma t + phi) on top of the learned
-    signal (and a 3 mm set-down, which must not move the paddle) makes the paddle add
-    U_c = -(sigma / m1) eta_R: the piston's transfer for a wave it sends out, so the sum
-    cancels the reflection of eta_R. After 10 periods the velocity it applies once the
-    one-sample hold is over matches that within 5 % of its amplitude: the drift term
-    -X_c / (5 T), with X_c of amplitude a / m1, adds 1 / (5 sigma T) = 1 / (10 pi) = 3.2 % of
-    it. The accumulated displacement stays within twice its amplitude a / m1, plus 10 %:
+    """After learning, a returning wave of amplitude a at the paddle (with a 3 mm set-down,
+    which must not move the paddle) is absorbed: after 10 periods less than 5 % of it goes
+    back into the flume. In this loop the residual is half the drift term -X_c / (5 T), which
+    is 1 / (5 sigma T) = 1 / (10 pi) = 3.2 % of the correction. The paddle's accumulated
+    displacement stays within twice the amplitude a / m1 of the correction, plus 10 %:
     starting at an arbitrary phase offsets the integral of U_c by up to a / m1, which the
     drift term then pulls back."""
-    p = paddle()
-    s, a = 2 * math.pi / 0.8, 0.01
-    for t in np.arange(0.0, 7.2, DT):
-        p.feedback(t, made_here(t))
-    ts = np.arange(7.2, 16.0, DT)
-    got, X = [], []
-    for t in ts:
-        p.feedback(t, made_here(t) + a * math.cos(s * t + 0.7) - 0.003)
-        got.append(p.velocity(t + DT) - p.target.velocity(t + DT))  # once the hold is over
-        X.append(p.position(t) - p.target.position(t))
-    amplitude = p.target.sigma / p.target.m1 * a
-    late = ts > 15.2
-    want = -amplitude * np.cos(s * ts + 0.7)
-    assert np.abs(np.array(got)[late] - want[late]).max() < 0.05 * amplitude
+    p, a = paddle(), 0.01
+    ts, R = in_front_of_the_paddle(p, 0.0, 16.0, a=a)
+    assert residual_amplitude(ts, R, 15.2) < 0.05 * a
+    X = [p.position(t) - p.target.position(t) for t in ts[-80:]]
     assert np.abs(X).max() < 2.2 * a / p.target.m1
 
 
@@ -73,6 +96,27 @@ def test_state_round_trip():
         assert q.acceleration(t) == p.acceleration(t)
 
 
+def test_correction_meets_the_wave_at_the_paddle():
+    """Measured s = 0.064 m in front of the paddle (2h at dx = 0.016 m), the paddle absorbs a
+    returning wave to within 5 % of it after 10 periods (3 % in this model, mostly the drift
+    term, previous test) because it delays what it measures by s / c = 0.052 s (k s =
+    0.41 rad) and subtracts its correction's evanescent modes G(s) X_c (G / m1 = 0.24 there).
+    Each part is needed: without the delay this model keeps 15-18 % of the wave, without the
+    evanescent term 9-10 % (about G / (2 m1), as the loop sees its own residual too); each is
+    checked to leave more than 7 %."""
+    def ahead():
+        return AbsorbingPaddle(PistonWavemaker(0.08, 0.8, 0.4, ramp_periods=3.0), (3.2, 7.2),
+                               DT, ahead=0.064)
+    p, a = ahead(), 0.01
+    assert p.delay == pytest.approx(0.0518, abs=5e-4)
+    assert p.evanescent / p.target.m1 == pytest.approx(0.236, abs=0.005)
+    assert residual_amplitude(*in_front_of_the_paddle(p, 0.064, 16.0, a=a), 15.2) < 0.05 * a
+    for part in ("delay", "evanescent"):
+        q = ahead()
+        setattr(q, part, 0.0)
+        assert residual_amplitude(*in_front_of_the_paddle(q, 0.064, 16.0, a=a), 15.2) > 0.07 * a
+
+
 # A closed flume 1.1 m long (d = 0.25 m, H = 0.05 m, T = 0.8 s, dx = 0.01 m) with the absorbing
 # paddle: it learns from 1.6 s until the wall's reflection comes back at 3.5 s and corrects
 # from a period later; run to 5 s.
@@ -82,46 +126,27 @@ CLOSED = ("reflecting_wall", "numerics.dx=0.01", "geometry.water_depth=0.25",
           "case.snapshot_every=0.5")
 
 
-def test_correction_meets_the_wave_at_the_paddle():
-    """Measured s = 0.064 m in front of the paddle (2h at dx = 0.016 m), a returning wave
-    passes there s / c = 0.052 s (k s = 0.41 rad) before it reaches the paddle: the velocity
-    the paddle adds is -(sigma / m1) eta_R delayed by s / c, within 5 % of its amplitude after
-    10 periods (the drift term's 3.2 %, previous test), and not the undelayed one, which is
-    2 sin(0.41 / 2) = 41 % of the amplitude away."""
-    p = AbsorbingPaddle(PistonWavemaker(0.08, 0.8, 0.4, ramp_periods=3.0), (3.2, 7.2), DT,
-                        ahead=0.064)
-    delay = 0.064 * p.target.k / p.target.sigma
-    assert delay == pytest.approx(0.0518, abs=5e-4)
-    s, a = 2 * math.pi / 0.8, 0.01
-    for t in np.arange(0.0, 7.2 + 0.5 * DT, DT):  # the learning window, its end included
-        p.feedback(t, made_here(t))
-    ts = np.arange(7.2 + DT, 16.0, DT)
-    got = []
-    for t in ts:
-        p.feedback(t, made_here(t) + a * math.cos(s * t + 0.7))
-        got.append(p.velocity(t + DT) - p.target.velocity(t + DT))
-    amplitude = p.target.sigma / p.target.m1 * a
-    late = ts > 15.2
-    delayed = -amplitude * np.cos(s * (ts - delay) + 0.7)
-    at_once = -amplitude * np.cos(s * ts + 0.7)
-    assert np.abs(np.array(got)[late] - delayed[late]).max() < 0.05 * amplitude
-    assert np.abs(np.array(got)[late] - at_once[late]).max() > 0.3 * amplitude
-
-
 def test_absorbing_paddle_in_a_closed_flume(run_small):
     """With the correction on, the run stays healthy (no particle through the paddle or the
     walls, no NaN: the health check would have stopped it), and the paddle has moved off its
     target path by a fraction of its stroke to absorb the returning waves: more than 1 %
-    of the stroke (it acts) and less than the stroke (it is not running away)."""
+    of the stroke (it acts) and less than the stroke (it is not running away). paddle.csv
+    holds what it measured in front of itself and, once it corrects, the returning wave it
+    cancels, smaller than the wave height (the wall sends back at most what arrives)."""
     out, summary, cfg = run_small(*CLOSED)
     assert summary["status"] == "completed" and summary["fluid_particles_lost"] == 0
     from taichi_sph.rundir import read_gauges
     from taichi_sph.waves.wavemaker import PistonWavemaker as P
 
-    t, _, rec = read_gauges(out / "paddle.csv")
+    t, names, rec = read_gauges(out / "paddle.csv")
+    assert names == ["X", "U", "F", "eta_s", "eta_R"]
     w = summary["wave"]
     target = P(w["H"], w["T"], w["d"], ramp_periods=w["ramp_periods"], order=w["order"])
     off = np.abs(rec[:, 0] - target.position(t))
     learn_end = w["learning_window"][1]
     assert off[t <= learn_end].max() < 1e-6
     assert 0.01 * w["stroke"] < off[t > learn_end].max() < w["stroke"]
+    # what the paddle measured and the returning wave it cancelled (from its first correction)
+    assert np.all(np.isfinite(rec[:, 3])) and np.all(np.isnan(rec[t <= learn_end, 4]))
+    acting = t > learn_end + w["T"] + 0.02
+    assert np.all(np.isfinite(rec[acting, 4])) and np.abs(rec[acting, 4]).max() < w["H"]

@@ -267,6 +267,44 @@ def test_evanescent_mode_root():
         assert abs(sigma ** 2 + wt.G * k1 * math.tan(y)) / sigma ** 2 < 1e-12
 
 
+def test_higher_evanescent_modes():
+    """The n-th evanescent mode solves sigma^2 = -g k_n tan(k_n d) with k_n d in
+    ((n - 1/2) pi, n pi) (docs/references.md 1.5). Relative residual < 1e-10: near n pi the
+    condition number of y tan y grows as y^2 / (sigma^2 d / g), about 100 at n = 5."""
+    for T, d in [(0.8, 0.4), (2.0, 1.0)]:
+        sigma = 2.0 * math.pi / T
+        for n in range(1, 6):
+            kn = wt.evanescent_wavenumber(T, d, n=n)
+            assert (n - 0.5) * math.pi < kn * d < n * math.pi
+            assert abs(sigma ** 2 + wt.G * kn * math.tan(kn * d)) / sigma ** 2 < 1e-10
+
+
+def test_piston_evanescent_gain_limits():
+    """The elevation of a piston's evanescent modes (docs/references.md 1.5): (1) far from the
+    paddle only the first mode is left, so G(x + d/2) / G(x) = exp(-k1 d / 2) for x >= 2d,
+    within 1e-3 (the second mode has decayed by exp(-(k2 - k1) 2d) = 8e-4 more there); (2) in
+    shallow water the piston pushes the whole column alike and the local modes vanish:
+    G(0) / m1 < (kd)^2 at kd < 0.1; (3) at the paddle and 2h in front of it (d = 0.4 m,
+    T = 0.8 s, the absorber's case) G / m1 = 0.368 and 0.236, positive (the water stands up
+    in front of a paddle pushed forward), the series converged to 1e-5 with 200 modes."""
+    T, d = 0.8, 0.4
+    k1 = wt.evanescent_wavenumber(T, d)
+    for x in (2.0 * d, 2.5 * d, 3.0 * d):
+        ratio = wt.piston_evanescent_gain(T, d, x + d / 2) / wt.piston_evanescent_gain(T, d, x)
+        assert ratio == pytest.approx(math.exp(-k1 * d / 2), rel=1e-3)
+    for T_long in (10.0, 30.0):
+        kd = wt.wavenumber(T_long, 0.2) * 0.2
+        m1 = wt.biesel_height_to_stroke(kd / 0.2, 0.2)
+        assert kd < 0.1 and 0 < wt.piston_evanescent_gain(T_long, 0.2, 0.0) / m1 < kd ** 2
+    m1 = wt.biesel_height_to_stroke(wt.wavenumber(T, d), d)
+    for x, want in ((0.0, 0.368), (0.064, 0.236)):
+        G = wt.piston_evanescent_gain(T, d, x)
+        assert G / m1 == pytest.approx(want, abs=1e-3)
+        assert abs(wt.piston_evanescent_gain(T, d, x, n_modes=400) - G) < 1e-5 * m1
+    with pytest.raises(ValueError, match="x must be"):
+        wt.piston_evanescent_gain(T, d, -0.1)
+
+
 def test_third_order_wavenumber_limits():
     """The third-order wavenumber tends to the linear one as H -> 0 (to the bisection's
     round-off, 1e-9 relative), and in deep water (kd = 25) it solves sigma^2 = g k (1 + k^2 a^2),

@@ -183,13 +183,20 @@ def snapshot_times(c: dict):
 class Recorder:
     """Samples the free-surface elevation at the gauges into gauges.csv and the paddle's
     displacement X, velocity U and pressure force F (per metre of span) into paddle.csv, and
-    gives an absorbing paddle the elevation 2h in front of it."""
+    gives an absorbing paddle the elevation 2h in front of it (written beside them, eta_s, with
+    the returning wave eta_R that the paddle cancels)."""
 
     def __init__(self, rd: RunDir, names, gauge_x, setup, solver, motion, append: bool):
         self.solver, self.motion, self.swl = solver, motion, setup.still_water_level
         self.gauge_x = np.asarray(gauge_x)
         self.gauges = GaugeWriter(rd.gauges_path, names, append) if names else None
-        self.paddle = GaugeWriter(rd.paddle_path, ["X", "U", "F"], append) if motion else None
+        self.absorbing = hasattr(motion, "feedback")
+        columns = ["X", "U", "F"] + (["eta_s", "eta_R"] if self.absorbing else [])
+        if append and rd.paddle_path.exists():  # a run begun before format 3 keeps its columns
+            with open(rd.paddle_path) as f:
+                columns = f.readline().strip().split(",")[1:]
+        self.paddle = GaugeWriter(rd.paddle_path, columns, append) if motion else None
+        self.eta_columns = "eta_s" in columns
 
     def sample(self, t: float):
         s = self.solver
@@ -197,13 +204,17 @@ class Recorder:
         x = ps.x.to_numpy()[:ps.n_fluid]  # (any order will do)
         if self.gauges:
             self.gauges.write(t, free_surface(x, s.dx, self.gauge_x, h=s.h) - self.swl)
-        if self.paddle:
-            X = float(self.motion.position(t))
-            F = wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)
-            self.paddle.write(t, (X, float(self.motion.velocity(t)), F))
-        if hasattr(self.motion, "feedback"):  # an absorbing paddle: the surface in front of it
-            eta = free_surface(x, s.dx, [X + self.motion.ahead], h=s.h)[0] - self.swl
-            self.motion.feedback(t, float(eta))
+        if not self.paddle:
+            return
+        X = float(self.motion.position(t))
+        row = [X, float(self.motion.velocity(t)),
+               wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)]
+        if self.absorbing:  # the surface in front of the paddle, and what it makes of it
+            eta = float(free_surface(x, s.dx, [X + self.motion.ahead], h=s.h)[0] - self.swl)
+            self.motion.feedback(t, eta)
+            if self.eta_columns:
+                row += [eta, self.motion.eta_R]
+        self.paddle.write(t, row)
 
 
 def default_out(cfg: dict) -> Path:

@@ -21,16 +21,28 @@ waves, as a periodic reference. This subtracts the evanescent modes and whatever
 makes differently from theory, which a theoretical reference would leave in eta_R and the
 paddle would then try to cancel. Before the reference is complete nothing is corrected.
 
+The correction's own waves are not in the reference: besides the propagating wave that
+cancels the reflection, the moving paddle makes evanescent modes, which at s are not yet gone
+(linear wavemaker theory, docs/references.md 1.5): eta_E = G(s) X_c, in phase with the
+correction's displacement X_c, a quarter period from its velocity. G(s) X_c is subtracted
+from eta_R. Left in, it is fed back a quarter period out of phase with the wave it should
+cancel: at s = 0.064 m (2h at dx = 0.016 m, d = 0.4 m, T = 0.8 s) G / m1 = 0.24 of it (the
+propagating wave is m1 X_c), and in the loop (which sees its own residual too) about
+G / (2 m1) = 12 % of every returning wave would stay in the flume.
+
 A returning wave passes the measuring point s / c before it reaches the paddle (c = sigma / k,
 the phase speed): the correction uses eta_R measured that much earlier, so that it meets the
 wave at the paddle in phase. Used at once, it would lead the wave by k s (0.4 rad at
 dx = 0.016 m) and leave a fifth of the reflection in the flume (the residual of a phase
 error phi is 2 sin(phi / 2) of it).
 
-Two filters keep the paddle in place: eta_R has its mean over the last period removed (a
+Three filters keep the paddle in place: eta_R has its mean over the last period removed (a
 set-down or a slow seiche would otherwise push the paddle steadily one way; the correction
-starts once a period of eta_R is there to average), and a drift term
--X_c / (5 T) pulls the accumulated correction X_c back to zero. The correction is updated at
+starts once a period of eta_R is there to average), a drift term -X_c / (5 T) pulls the
+accumulated correction X_c back to zero, and the correction's gain rises smoothly over its
+first two periods (started at full gain on a wave already there, the integral of U_c jumped:
+the paddle's mean position moved by two thirds of its stroke and set the closed flume of
+`reflecting_wall` sloshing). The correction is updated at
 every sample of the run's gauges and held linear in between (so the paddle's acceleration
 stays finite).
 """
@@ -41,7 +53,11 @@ import math
 
 import numpy as np
 
+from .theory import piston_evanescent_gain
+from .wavemaker import ramp
+
 DRIFT_PERIODS = 5.0  #: time constant of the pull of the paddle back to its target path [T]
+START_PERIODS = 2.0  #: the correction's gain rises smoothly over this many periods [T]
 
 
 class AbsorbingPaddle:
@@ -58,6 +74,7 @@ class AbsorbingPaddle:
         self.target = target
         self.ahead = float(ahead)
         self.delay = self.ahead * target.k / target.sigma  # s / c
+        self.evanescent = piston_evanescent_gain(target.T, target.d, self.ahead, g=target.g)
         self.gain = target.sigma / target.m1
         self.t_learn = (float(t_learn[0]), float(t_learn[1]))
         self.dt_sample = float(dt_sample)
@@ -66,6 +83,7 @@ class AbsorbingPaddle:
         self.ref_count = np.zeros(self.n_phase)
         self.recent = []  # (t, eta_R) of the last period, for its mean
         self.t_k, self.U_k, self.U_next, self.X_k = 0.0, 0.0, 0.0, 0.0
+        self.eta_R = math.nan  # the returning wave the correction now cancels [m]
 
     def __getattr__(self, name):  # H, T, d, sigma, m1, stroke, amplitude2 ... of the target
         return getattr(self.target, name)
@@ -84,9 +102,9 @@ class AbsorbingPaddle:
     def _X_c(self, t):
         """X_c(t) = X_k + integral of U_c from t_k (U_c linear over one sample, then held)."""
         tau = np.clip(np.asarray(t, float) - self.t_k, 0.0, None)
-        ramp = np.minimum(tau, self.dt_sample)
-        return (self.X_k + self.U_k * tau + 0.5 * (self.U_next - self.U_k) * ramp**2
-                / self.dt_sample + (self.U_next - self.U_k) * (tau - ramp))
+        rising = np.minimum(tau, self.dt_sample)
+        return (self.X_k + self.U_k * tau + 0.5 * (self.U_next - self.U_k) * rising**2
+                / self.dt_sample + (self.U_next - self.U_k) * (tau - rising))
 
     def position(self, t):
         return self.target.position(t) + self._X_c(t)
@@ -102,6 +120,7 @@ class AbsorbingPaddle:
     def feedback(self, t: float, eta_measured: float) -> None:
         """A new measurement eta_m at time t (a sample of the run's gauges)."""
         self.X_k, self.U_k, self.t_k = float(self._X_c(t)), float(self._U_c(t)), float(t)
+        self.eta_R = math.nan
         phase = self._phase(t)
         if self.t_learn[0] <= t <= self.t_learn[1] and math.isfinite(eta_measured):
             self.ref_sum[phase] += eta_measured
@@ -109,15 +128,17 @@ class AbsorbingPaddle:
         if t <= self.t_learn[1] or not self.learned or not math.isfinite(eta_measured):
             self.U_next = self.U_k
             return
-        eta_R = eta_measured - self.ref_sum[phase] / self.ref_count[phase]
+        eta_R = (eta_measured - self.ref_sum[phase] / self.ref_count[phase]
+                 - self.evanescent * self.X_k)  # less the correction's own local modes
         full = bool(self.recent) and self.recent[0][0] <= t - self.T + 0.5 * self.dt_sample
         self.recent = [(tr, e) for tr, e in self.recent if tr > t - self.T] + [(t, eta_R)]
         if not full:  # a period of eta_R first, so that its mean is the mean
             self.U_next = self.U_k
             return
         tr, er = np.array(self.recent).T
-        eta_R = np.interp(t - self.delay, tr, er) - er.mean()  # as it reaches the paddle
-        self.U_next = -self.gain * eta_R - self.X_k / (DRIFT_PERIODS * self.T)
+        self.eta_R = float(np.interp(t - self.delay, tr, er) - er.mean())  # at the paddle
+        started = ramp(t - self.t_learn[1] - self.T, START_PERIODS * self.T)[0]
+        self.U_next = -started * self.gain * self.eta_R - self.X_k / (DRIFT_PERIODS * self.T)
 
     def state(self) -> dict:
         """What a checkpoint keeps, to resume the correction exactly."""

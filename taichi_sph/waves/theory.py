@@ -28,7 +28,8 @@ Sources (section numbers refer to docs/references.md):
   than the linear one of the same period.
 * Linear shoaling coefficient Ks = sqrt(c0 / (2 cg)) (docs/references.md 1.4, after
   ``surfpy/tools.py``).
-* First evanescent mode sigma^2 = -g k1 tan(k1 d) (docs/references.md 1.5).
+* Evanescent modes sigma^2 = -g k_n tan(k_n d) and the surface elevation they make in front
+  of a piston (linear wavemaker theory, docs/references.md 1.5).
 * Ursell number H L^2 / d^3 (docs/references.md 1.2).
 * Miche (1944) limiting wave height H_max = 0.142 L tanh(kd): standard
   textbook steepness limit (e.g. Dean & Dalrymple, *Water Wave Mechanics for
@@ -269,30 +270,53 @@ def breaking_limit_height(T, d, g=G):
     return 0.142 * (2.0 * math.pi / k) * math.tanh(k * float(d))
 
 
-def evanescent_wavenumber(T, d, g=G):
-    """First evanescent-mode wavenumber k1 [1/m]: sigma^2 = -g k1 tan(k1 d), k1 d in (pi/2, pi).
+def evanescent_wavenumber(T, d, g=G, n=1):
+    """Wavenumber k_n [1/m] of the n-th evanescent mode: sigma^2 = -g k_n tan(k_n d),
+    k_n d in ((n - 1/2) pi, n pi); n = 1 is the first (slowest-decaying) mode.
 
-    docs/references.md 1.5.  The paddle's first local (non-propagating) mode decays as
-    exp(-k1 x) away from the paddle.  T [s], d [m].
+    docs/references.md 1.5.  The paddle's local (non-propagating) modes decay as
+    exp(-k_n x) away from the paddle.  T [s], d [m].
 
-    With y = k1 d and D = sigma^2 d / g, the root of -y tan y = D in (pi/2, pi) is
+    With y = k_n d and D = sigma^2 d / g, the root of -y tan y = D in that interval is
     unique (-y tan y falls monotonically from +inf to 0 there).  It is found by
-    bisection on the continuous form f(y) = y sin y + D cos y (f(pi/2) = pi/2 > 0,
-    f(pi) = -D < 0) down to adjacent floating-point numbers.
+    bisection on the continuous form f(y) = y sin y + D cos y, whose signs at the two
+    ends differ, down to adjacent floating-point numbers.
     """
-    _check_positive(T=T, d=d, g=g)
+    _check_positive(T=T, d=d, g=g, n=n)
     sigma = 2.0 * math.pi / float(T)
     D = sigma ** 2 * float(d) / g
-    lo, hi = 0.5 * math.pi, math.pi
+    lo, hi = (n - 0.5) * math.pi, n * math.pi
+    sign_lo = math.copysign(1.0, lo * math.sin(lo) + D * math.cos(lo))
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if mid <= lo or mid >= hi:
             break
-        if mid * math.sin(mid) + D * math.cos(mid) > 0.0:
+        if math.copysign(1.0, mid * math.sin(mid) + D * math.cos(mid)) == sign_lo:
             lo = mid
         else:
             hi = mid
     return 0.5 * (lo + hi) / float(d)
+
+
+def piston_evanescent_gain(T, d, x, n_modes=200, g=G):
+    """The surface elevation that a piston's evanescent modes make a distance x [m] in front
+    of it, per metre of paddle displacement [m/m]: eta_E(x, t) = G(x) X(t) (linear wavemaker
+    theory, docs/references.md 1.5).
+
+    G(x) = -(sigma^2 / g) sum_n c_n exp(-k_n x),  c_n = 2 sin(2 k_n d) / (k_n (2 k_n d +
+    sin 2 k_n d)), summed over the first n_modes modes (c_n falls as n^-3). The propagating
+    wave is in phase with the paddle's velocity, these modes with its displacement: a
+    quarter period apart. T [s], d [m], x >= 0 [m].
+    """
+    if x < 0.0:
+        raise ValueError(f"x must be >= 0, got {x}")
+    sigma = 2.0 * math.pi / float(T)
+    total = 0.0
+    for n in range(1, n_modes + 1):
+        kn = evanescent_wavenumber(T, d, g, n)
+        c = 2.0 * math.sin(2.0 * kn * d) / (kn * (2.0 * kn * d + math.sin(2.0 * kn * d)))
+        total += c * math.exp(-kn * x)
+    return -sigma ** 2 / g * total
 
 
 def third_order_wavenumber(H, T, d, g=G):
