@@ -82,6 +82,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
                         choices=("none", "fickian")),
         "shifting_A": Key(float, 2.0, "shifting coefficient A of D = A h |u| dt (Skillen 2013)",
                           lo=0.0, hi=6.0),
+        "shifting_correct": Key(bool, True, "give a shifted particle the velocity and density "
+                                "of where it lands (Lind et al. 2012)"),
         "cfl": Key(float, 0.2, "Courant number of the time-step rule", lo=0.01, hi=0.5),
         "precision": Key(str, "f32", "floating-point precision of the particle fields",
                          choices=("f32", "f64")),

@@ -43,6 +43,8 @@ class Particles:
         self.u_xsph = ti.field(vec, nf)        # XSPH velocity correction
         self.grad_C = ti.field(vec, nf)        # concentration gradient (shifting.py)
         self.div_r = ti.field(real, nf)        # divergence of position (shifting.py)
+        self.grad_u = ti.Matrix.field(2, 2, real, nf)  # velocity gradient (shifting.py)
+        self.grad_rho = ti.field(vec, nf)      # density gradient (shifting.py)
         # scratch for reordering, and the order itself
         self._vec, self._real = ti.field(vec, nf), ti.field(real, nf)
         self._int = ti.field(ti.i32, nf)

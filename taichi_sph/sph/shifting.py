@@ -16,12 +16,27 @@ the kernel support is cut off and grad C points out of the water, so the shift i
 which is 2 (the dimension) inside the water and falls towards 1 at the surface: particles on
 the surface are not shifted, those a few layers in only partly. Ghost particles count in both
 sums, so a wall does not look like a free surface.
+
+A shifted particle leaves its streamline; with ``shifting_correct`` (Lind et al. 2012, the
+Taylor-series correction of their section on shifting) it takes the velocity and density of
+the place it moves to,
+
+    phi_i <- phi_i + delta r_i . grad phi_i,   grad phi_i = sum_j V_j (phi_j - phi_i) grad_i W_ij,
+
+so that the shift moves particles through the flow without dragging the flow with them.
 """
 
 import taichi as ti
 
 DIV_R_BULK = 2.0  # div r inside the water (2D)
 DIV_R_SURFACE = 1.5  # below it a particle is at the free surface and is not shifted
+
+
+@ti.func
+def gradient_terms(V_j, u_ji, rho_ji, gW):
+    """Pair j's share of grad u_i (a 2x2 matrix, [a, b] = d u_a / d x_b) and of grad rho_i:
+    V_j (phi_j - phi_i) grad_i W_ij."""
+    return V_j * u_ji.outer_product(gW), V_j * rho_ji * gW
 
 
 @ti.func

@@ -28,7 +28,7 @@ from .kernel import KAPPA
 from .kinds import Kind
 from .neighbours import REORDER_EVERY, NeighbourGrid
 from .particles import Particles
-from .shifting import shift
+from .shifting import gradient_terms, shift
 from .viscosity import PHI2_OVER_H2, artificial_viscosity, laminar_viscosity
 from .xsph import xsph
 
@@ -59,6 +59,7 @@ class Solver:
         self.delta = num["delta"]
         self.cfl = num["cfl"]
         self.shifting, self.shifting_A = num["shifting"] == "fickian", num["shifting_A"]
+        self.shifting_correct = self.shifting and num["shifting_correct"]
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
@@ -116,6 +117,10 @@ class Solver:
             if ti.static(self.shifting):
                 acc.grad_C += ps.V[j] * gW
                 acc.div_r -= ps.V[j] * r_ij.dot(gW)
+            if ti.static(self.shifting_correct):
+                g_u, g_rho = gradient_terms(ps.V[j], -u_ij, ps.rho[j] - ps.rho[i], gW)
+                acc.grad_u += g_u
+                acc.grad_rho += g_rho
 
     @ti.func
     def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
@@ -152,11 +157,15 @@ class Solver:
         self.most_neighbours[None] = 0
         for i in range(self.ps.n_fluid):
             acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
-                            div_r=0.0)
+                            div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
+                            grad_rho=ti.Vector([0.0, 0.0]))
             n = self.grid.for_neighbours(i, self._continuity_pair, acc)
             self.ps.drho[i] = acc.drho
             self.ps.u_xsph[i] = self.eps * acc.xsph
-            self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
+            if ti.static(self.shifting):
+                self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
+            if ti.static(self.shifting_correct):
+                self.ps.grad_u[i], self.ps.grad_rho[i] = acc.grad_u, acc.grad_rho
             ti.atomic_max(self.most_neighbours[None], n)  # a per-thread reduction (0-D field)
 
     @ti.func
@@ -202,7 +211,12 @@ class Solver:
             ps.u[i] = u
             ps.x[i] += dt * (u + ps.u_xsph[i])
             if ti.static(self.shifting):
-                ps.x[i] += shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+                dr = shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+                ps.x[i] += dr
+                if ti.static(self.shifting_correct):  # u and rho where the particle lands
+                    ps.u[i] += ps.grad_u[i] @ dr
+                    ps.rho[i] += ps.grad_rho[i].dot(dr)
+                    self._pressure(i)
         # dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
         # DualSPHysics; docs/references.md 4.7), and at most 0.125 h^2 / nu (Morris 1997, 4.12)
         dt_force = ti.sqrt(self.h / ti.max(self.a_max[None], 1e-12))
