@@ -33,6 +33,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import datetime
+import hashlib
 import json
 import math
 import os
@@ -58,8 +59,10 @@ PARTS = {
     "grid": ("build", "fluid_order", "permute"),
     "continuity": ("_continuity",),
     "momentum": ("_momentum",),
+    "one pass": ("_rates",),  # numerics.integrator = "leapfrog": continuity + momentum
     "ghosts": ("make_ghosts",),
-    "update": ("_update_density", "_update_motion", "_update_pressure"),
+    "update": ("_update_density", "_update_motion", "_update_pressure", "_predict",
+               "_correct"),
 }
 CACHE = HERE / ".cache"  # dam-break states at T_DISORDERED, made on first use
 T_DISORDERED = 0.6  # s: the surge has hit the far wall and is climbing it
@@ -91,6 +94,7 @@ def ours_worker(argv: list[str]) -> dict:
     p.add_argument("--warmup", type=int, required=True)
     p.add_argument("--profile", action="store_true")
     p.add_argument("--window", choices=("lattice", "disordered"), default="lattice")
+    p.add_argument("--set", action="append", default=[], dest="overrides")
     a = p.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     os.environ.setdefault("TI_SKIP_VERSION_CHECK", "ON")
@@ -104,7 +108,7 @@ def ours_worker(argv: list[str]) -> dict:
 
     base = load_case(CASE)
     dx = float(f"{dx_for(base, a.n):.6g}")
-    cfg = load_case(CASE, [f"numerics.dx={dx!r}"])
+    cfg = load_case(CASE, [f"numerics.dx={dx!r}", *a.overrides])
     tic = time.perf_counter()
     arch = init_taichi("cpu", threads=a.threads, precision=cfg["numerics"]["precision"])
     import taichi as ti
@@ -114,7 +118,7 @@ def ours_worker(argv: list[str]) -> dict:
 
     solver = Solver(geometry.build(cfg), cfg)
     if a.window == "disordered":
-        solver.restore(dict(np.load(disordered_state(a.n))))
+        solver.restore(dict(np.load(disordered_state(a.n, a.overrides))))
     ti.sync()
     setup_s = time.perf_counter() - tic
 
@@ -154,8 +158,10 @@ def ours_worker(argv: list[str]) -> dict:
     return out
 
 
-def disordered_state(n: int) -> Path:
-    return CACHE / f"dambreak_{n}_t{T_DISORDERED:g}.npz"
+def disordered_state(n: int, overrides=()) -> Path:
+    """The cached state at T_DISORDERED of the dam break of size n (run with overrides)."""
+    tag = "_" + hashlib.sha1(" ".join(overrides).encode()).hexdigest()[:8] if overrides else ""
+    return CACHE / f"dambreak_{n}_t{T_DISORDERED:g}{tag}.npz"
 
 
 def generate_worker(argv: list[str]) -> dict:
@@ -164,6 +170,7 @@ def generate_worker(argv: list[str]) -> dict:
     p = argparse.ArgumentParser(prog="bench.py _generate")
     p.add_argument("--n", type=int, required=True)
     p.add_argument("--threads", type=int, required=True)
+    p.add_argument("--set", action="append", default=[], dest="overrides")
     a = p.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     import numpy as np
@@ -172,7 +179,7 @@ def generate_worker(argv: list[str]) -> dict:
     from taichi_sph.run.backend import init_taichi
 
     dx = float(f"{dx_for(load_case(CASE), a.n):.6g}")
-    cfg = load_case(CASE, [f"numerics.dx={dx!r}"])
+    cfg = load_case(CASE, [f"numerics.dx={dx!r}", *a.overrides])
     init_taichi("cpu", threads=a.threads, precision=cfg["numerics"]["precision"])
     import taichi as ti
 
@@ -187,7 +194,7 @@ def generate_worker(argv: list[str]) -> dict:
     ti.sync()
     wall = time.perf_counter() - tic
     CACHE.mkdir(exist_ok=True)
-    np.savez(disordered_state(a.n), **solver.checkpoint())
+    np.savez(disordered_state(a.n, a.overrides), **solver.checkpoint())
     nf = solver.ps.n_fluid
     return {"code": "ours", "window": f"whole run 0-{T_DISORDERED:g} s", "n_target": a.n,
             "n_fluid": nf, "threads": a.threads, "steps": solver.steps - 1, "wall_s": wall,
@@ -281,10 +288,11 @@ def run_child(cmd: list[str], threads: int, timeout: float, log) -> dict | None:
     return None
 
 
-def ours_cmd(n, threads, steps, warmup, window="lattice", profile=False):
+def ours_cmd(n, threads, steps, warmup, window="lattice", profile=False, overrides=()):
     cmd = [sys.executable, str(Path(__file__).resolve()), "_ours", "--n", str(n),
            "--threads", str(threads), "--steps", str(steps), "--warmup", str(warmup),
            "--window", window]
+    cmd += [f"--set={o}" for o in overrides]
     return cmd + (["--profile"] if profile else [])
 
 
@@ -366,7 +374,7 @@ def fmt_m(st: dict) -> str:
 def print_table(summary: dict):
     head = (f"{'window':>10} {'N ours/pysph':>15} {'thr':>3} {'ours M p-steps/s':>20} "
             f"{'PySPH M p-steps/s':>20} {'ratio':>6} {'jit s':>5}  "
-            "split: grid cont mom ghost upd other (%)")
+            "split: grid cont mom 1pass ghost upd other (%)")
     print("\n" + head)
     print("-" * len(head))
     for r in summary["rows"]:
@@ -378,8 +386,8 @@ def print_table(summary: dict):
         if sp:
             other = sp["other_kernels"] + sp["outside_kernels"]
             split = " ".join(f"{100 * v:4.0f}" for v in (
-                sp["grid"], sp["continuity"], sp["momentum"], sp["ghosts"], sp["update"],
-                other))
+                sp["grid"], sp["continuity"], sp["momentum"], sp["one pass"], sp["ghosts"],
+                sp["update"], other))
         print(f"{r['window']:>10} {nn:>15} {r['threads']:>3} "
               f"{fmt_m(r['ours_particle_steps_per_s']):>20} "
               f"{fmt_m(r['pysph_particle_steps_per_s']):>20} {ratio:>6} "
@@ -460,6 +468,9 @@ def main(argv: list[str] | None = None) -> int:
                         "time is a real compile in every run)")
     p.add_argument("--timeout", type=float, default=1800.0, help="seconds per subprocess")
     p.add_argument("--out", type=Path, default=HERE / "results.json")
+    p.add_argument("--set", action="append", default=[], dest="overrides", metavar="KEY=VALUE",
+                   help="override a field of cases/dambreak.toml in our runs, e.g. "
+                        "--set numerics.integrator='\"leapfrog\"' (repeatable)")
     a = p.parse_args(argv)
     if a.warmup < 1 or a.steps < 1 or a.repeats < 1:
         p.error("--steps, --warmup and --repeats must be >= 1")
@@ -483,7 +494,8 @@ def main(argv: list[str] | None = None) -> int:
         "settings": {"sizes": a.sizes, "disordered_sizes": a.disordered_sizes,
                      "threads": a.threads, "steps": a.steps,
                      "warmup": a.warmup, "repeats": a.repeats, "case": CASE,
-                     "offline_cache": a.jit_cache, "pysph": not a.no_pysph},
+                     "offline_cache": a.jit_cache, "pysph": not a.no_pysph,
+                     "overrides": a.overrides},
         "runs": [], "profiles": [], "whole_runs": [],
     }
     windows = {"lattice": a.sizes, "disordered": a.disordered_sizes}
@@ -500,7 +512,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"[whole run] release to {T_DISORDERED:g} s, N ~ {n}, {t} thread(s)",
                   flush=True)
             cmd = [sys.executable, str(Path(__file__).resolve()), "_generate", "--n", str(n),
-                   "--threads", str(t)]
+                   "--threads", str(t), *(f"--set={o}" for o in a.overrides)]
             r = run_child(cmd, t, a.timeout, log)
             if r:
                 result["whole_runs"].append(r)
@@ -514,8 +526,8 @@ def main(argv: list[str] | None = None) -> int:
                     k += 1
                     print(f"[{k}/{total}] repeat {rep + 1}, {t} thread(s), {window}, N ~ {n}",
                           flush=True)
-                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window), t, a.timeout,
-                                  log)
+                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window,
+                                           overrides=a.overrides), t, a.timeout, log)
                     if r:
                         r["repeat"] = rep
                         result["runs"].append(r)
@@ -536,8 +548,8 @@ def main(argv: list[str] | None = None) -> int:
             for t in a.threads:
                 for window, n in ((w, n) for w, sizes in windows.items() for n in sizes):
                     print(f"[profile] {t} thread(s), {window}, N ~ {n}", flush=True)
-                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window, profile=True),
-                                  t, a.timeout, log)
+                    r = run_child(ours_cmd(n, t, a.steps, a.warmup, window, profile=True,
+                                           overrides=a.overrides), t, a.timeout, log)
                     if r:
                         result["profiles"].append(r)
                     save()

@@ -330,3 +330,24 @@ def test_splash_up_and_second_jet():
     splash, second = _after_touchdown(prof, events, (i(7.0), first), T, DX, jet_min=0.03)
     assert splash == {"t": 7.1, "x": pytest.approx(1.45), "eta": 0.06}
     assert second == {"t": 7.2, "x": 1.5, "extent": 0.02, "closed": False}
+
+
+def test_overturn_must_hang_from_a_crest():
+    """Two overhangs on waves of breaking size in 5 cm of water (H/h 1.0 and 0.6): one under
+    a crest 3.5 cm above still water on a 5 cm wave (crest 0.7 H up, as a wave about to
+    break), one under a 'crest' 0.8 cm up on a 3 cm rise (0.27 H: foam in a trough or on a
+    bore's back, as case3_fine showed). Only the first is a breaking event (CREST_MIN = 0.5)."""
+    from taichi_sph.analysis.breaking import _overturn_events
+
+    xs = np.arange(1.0, 2.0, DX)
+
+    def surface(crest, trough):  # a crest at 1.6 m, the trough seaward, still water shoreward
+        g = np.exp(-((xs - 1.6) / 0.08) ** 2)
+        return np.where(xs <= 1.6, trough + (crest - trough) * g, crest * g)
+
+    region = {"x_min": 1.62, "jet_tip_x": 1.65, "extent": 0.03, "gap": 0.01, "closed": False}
+    prof = {"xs": xs, "t": np.array([7.0, 7.1]), "depth": np.full(len(xs), 0.05),
+            "eta": np.array([surface(0.035, -0.015), surface(0.008, -0.022)]),
+            "overturn": [{"regions": [region]}, {"regions": [region]}]}
+    events = _overturn_events(prof, np.full(len(xs), 6.0), 7.1, T, DX)
+    assert [e[0] for e in events] == [0]

@@ -26,7 +26,11 @@ Two break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the 
     t_b the snapshot time, H_b = crest eta - the lowest eta within one local wavelength
     seaward of the crest (the height of that wave, read from that one profile), h_b = h(x_b).
     An overhang on a wave with H/h < 0.5 (``MIN_GAMMA``) is surface noise, not breaking, and
-    is skipped (case 2 at dx = 0.01 m had one at h = 0.29 m).
+    is skipped (case 2 at dx = 0.01 m had one at h = 0.29 m); so is one under a "crest" less
+    than H/2 above still water (``CREST_MIN``): a wave about to break is crest-heavy (linear
+    theory puts its crest H/2 up, cnoidal waves and measured breakers higher), while the foam
+    on the back of a bore, or in the trough behind it, hangs from a low point of the surface
+    (case3_fine had one 7 mm up on a 25 mm "wave" behind the bore of a 72 mm breaker).
     If no snapshot overturns (a spilling breaker), the first snapshot whose front face is
     steeper than ``steep_face_deg`` (60 deg, over two grid cells) is used instead; the entry's
     ``criterion`` says which ("overturning" or "steep_face").
@@ -87,6 +91,7 @@ from ..waves.theory import deep_water_wavelength, wavelength
 from .surf_profiles import developed_start, surface_profiles
 
 MIN_GAMMA = 0.5  #: a wave with H/h below this does not break (McCowan's limit is 0.78)
+CREST_MIN = 0.5  #: an overturn hangs from a wave crest at least this many H above still water
 # Thresholds in units of the wave, not of dx, so that a finer run is judged by the same rule:
 GAP_MIN = 0.1  #: an air gap under a jet counts if taller than this many H0
 JET_MIN = 0.25  #: a jet is a plunging jet if its overhang is this many H_b long
@@ -179,6 +184,8 @@ def _overturn_events(prof, t_dev, t_end, T, dx):
             ic, it = ct
             if eta[n][ic] - eta[n][it] < MIN_GAMMA * depth[ic]:
                 continue  # an overhang of surface noise in water too deep to break
+            if eta[n][ic] < CREST_MIN * (eta[n][ic] - eta[n][it]):
+                continue  # foam on the back of a bore or in a trough, not a breaking crest
             developed = ts[n] >= t_dev[ic] - 1e-9 and ts[n] <= t_end + 1e-9
             events.append((n, r, ic, it, developed))
     return events

@@ -48,6 +48,9 @@ def check_physics(cfg: dict) -> None:
         if depth >= geo["height"]:
             _fail("geometry.water_depth", depth,
                   f"must be < geometry.height = {geo['height']:g} m (the walls)")
+    if num["integrator"] == "leapfrog" and num["gradient_correction"] != "none":
+        raise CaseError("field 'numerics.gradient_correction' = 'kgc': needs numerics.integrator "
+                        "= 'symplectic_euler' (its matrices come from a pass before momentum)")
     if depth / dx < 8:
         _fail("numerics.dx", dx, f"too coarse: needs at least 8 particles over the water "
               f"depth, dx <= {depth / 8:g} m")

@@ -84,6 +84,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                           lo=0.0, hi=6.0),
         "shifting_correct": Key(bool, True, "give a shifted particle the velocity and density "
                                 "of where it lands (Lind et al. 2012)"),
+        "gradient_correction": Key(str, "none", "kernel-gradient correction of the momentum "
+                                   "equation (Bonet & Lok 1999)", choices=("none", "kgc")),
+        "integrator": Key(str, "symplectic_euler", "time integrator: symplectic Euler in two "
+                          "neighbour passes, or drift-kick-drift leapfrog in one",
+                          choices=("symplectic_euler", "leapfrog")),
         "cfl": Key(float, 0.2, "Courant number of the time-step rule", lo=0.01, hi=0.5),
         "precision": Key(str, "f32", "floating-point precision of the particle fields",
                          choices=("f32", "f64")),

@@ -45,6 +45,8 @@ class Particles:
         self.div_r = ti.field(real, nf)        # divergence of position (shifting.py)
         self.grad_u = ti.Matrix.field(2, 2, real, nf)  # velocity gradient (shifting.py)
         self.grad_rho = ti.field(vec, nf)      # density gradient (shifting.py)
+        self.L = ti.Matrix.field(2, 2, real, nf)  # gradient correction (gradient_correction.py)
+        self.u0, self.rho0 = ti.field(vec, nf), ti.field(real, nf)  # u, rho at a step's start
         # scratch for reordering, and the order itself
         self._vec, self._real = ti.field(vec, nf), ti.field(real, nf)
         self._int = ti.field(ti.i32, nf)
@@ -82,12 +84,12 @@ class Particles:
     def permute(self):
         """Put the fluid particles in the order ``perm`` (perm[k] = the particle that goes to
         place k): every per-particle field that outlives a step moves with them."""
-        for f in ti.static((self.x, self.u)):
+        for f in ti.static((self.x, self.u, self.a, self.u_xsph)):
             for k in range(self.n_fluid):
                 self._vec[k] = f[self.perm[k]]
             for k in range(self.n_fluid):
                 f[k] = self._vec[k]
-        for f in ti.static((self.rho, self.p, self.P, self.V, self.m)):
+        for f in ti.static((self.rho, self.p, self.P, self.V, self.m, self.drho)):
             for k in range(self.n_fluid):
                 self._real[k] = f[self.perm[k]]
             for k in range(self.n_fluid):

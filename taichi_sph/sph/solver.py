@@ -11,6 +11,13 @@ A step, in the order ``step()`` runs it (docs/numerics.md gives the reasons):
                     pressure + Lennard-Jones walls + gravity, with the new pressure
     6. motion:      u <- u + dt du/dt, x <- x + dt (u + XSPH) (+ shifting): symplectic Euler
     7. time step:   next dt from the CFL, force and viscous conditions
+
+With ``numerics.integrator = "leapfrog"`` (docs/numerics.md) steps 3 to 6 are one fused
+neighbour pass at the half step, drift-kick-drift:
+
+    predict:   x* = x + dt/2 (u + XSPH); u*, rho* = u, rho + dt/2 x the last evaluation's rates
+    walls, neighbours at t + dt/2, then one pass: d rho/dt, XSPH and du/dt at the state *
+    correct:   u <- u + dt du/dt, rho <- rho + dt d rho/dt, x <- x* + dt/2 (u + XSPH)
 """
 
 import math
@@ -24,6 +31,7 @@ from .absorber import damping_rate
 from .artificial_pressure import artificial_pressure
 from .boundary import Walls, lennard_jones
 from .density_diffusion import density_diffusion
+from .gradient_correction import corrected_pressure_term, correction_matrix, moment_term
 from .kernel import KAPPA
 from .kinds import Kind
 from .neighbours import REORDER_EVERY, NeighbourGrid
@@ -60,6 +68,8 @@ class Solver:
         self.cfl = num["cfl"]
         self.shifting, self.shifting_A = num["shifting"] == "fickian", num["shifting_A"]
         self.shifting_correct = self.shifting and num["shifting_correct"]
+        self.kgc = num["gradient_correction"] == "kgc"
+        self.leapfrog = num["integrator"] == "leapfrog"
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
@@ -121,6 +131,8 @@ class Solver:
                 g_u, g_rho = gradient_terms(ps.V[j], -u_ij, ps.rho[j] - ps.rho[i], gW)
                 acc.grad_u += g_u
                 acc.grad_rho += g_rho
+            if ti.static(self.kgc):
+                acc.A += moment_term(ps.V[j], r_ij, gW)  # gradient_correction.py
 
     @ti.func
     def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
@@ -130,7 +142,9 @@ class Solver:
             inv_r2_phi2 = 1.0 / (r2 + PHI2_OVER_H2 * self.h**2)
             w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
             u_ij = ps.u[i] - ps.u[j]
-            P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
+            P = 0.0  # the pair terms of eq. 7 (with the correction: the symmetric ones only)
+            if ti.static(not self.kgc):
+                P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
             if ti.static(self.artificial_pressure):
                 P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
             if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
@@ -144,7 +158,13 @@ class Solver:
             if ti.static(self.nu > 0.0):
                 acc.a += laminar_viscosity(u_ij, r_ij.dot(gW), ps.m[j], inv_rhobar,
                                            inv_r2_phi2, self.nu)  # docs/references.md 4.12
-            acc.a -= ps.m[j] * P * gW
+            if ti.static(self.kgc):  # gradient_correction.py
+                L_j = acc.L
+                if ps.kind[j] == Kind.FLUID:
+                    L_j = ps.L[j]
+                acc.a -= ps.m[j] * corrected_pressure_term(ps.P[i], ps.P[j], P, acc.L, L_j, gW)
+            else:
+                acc.a -= ps.m[j] * P * gW
             acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
         elif r2 < self.lj_r0**2:  # a wall or paddle particle
             acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
@@ -152,21 +172,44 @@ class Solver:
 
     # --- kernels, one per substep ---------------------------------------------------------
 
+    @ti.func
+    def _rates_pair(self, i, j, r_ij, r2, acc: ti.template()):
+        self._continuity_pair(i, j, r_ij, r2, acc)
+        self._momentum_pair(i, j, r_ij, r2, acc)
+
+    @ti.func
+    def _sums(self, i):
+        """The sums a neighbour pass accumulates for fluid particle i (gravity in du/dt)."""
+        return ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
+                         div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
+                         grad_rho=ti.Vector([0.0, 0.0]), A=ti.Matrix.zero(float, 2, 2),
+                         a=ti.Vector([0.0, -self.g]), mu=0.0, L=self.ps.L[i])
+
+    @ti.func
+    def _store_continuity(self, i, acc, n):
+        self.ps.drho[i] = acc.drho
+        self.ps.u_xsph[i] = self.eps * acc.xsph
+        if ti.static(self.shifting):
+            self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
+        if ti.static(self.shifting_correct):
+            self.ps.grad_u[i], self.ps.grad_rho[i] = acc.grad_u, acc.grad_rho
+        if ti.static(self.kgc):
+            self.ps.L[i] = correction_matrix(acc.A)
+        ti.atomic_max(self.most_neighbours[None], n)  # a per-thread reduction (0-D field)
+
+    @ti.func
+    def _store_momentum(self, i, acc):
+        self.ps.a[i] = acc.a
+        ti.atomic_max(self.a_max[None], acc.a.norm())  # per-thread reductions (0-D fields)
+        ti.atomic_max(self.mu_max[None], acc.mu)
+
     @ti.kernel
     def _continuity(self):
         self.most_neighbours[None] = 0
         for i in range(self.ps.n_fluid):
-            acc = ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
-                            div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
-                            grad_rho=ti.Vector([0.0, 0.0]))
+            acc = self._sums(i)
             n = self.grid.for_neighbours(i, self._continuity_pair, acc)
-            self.ps.drho[i] = acc.drho
-            self.ps.u_xsph[i] = self.eps * acc.xsph
-            if ti.static(self.shifting):
-                self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
-            if ti.static(self.shifting_correct):
-                self.ps.grad_u[i], self.ps.grad_rho[i] = acc.grad_u, acc.grad_rho
-            ti.atomic_max(self.most_neighbours[None], n)  # a per-thread reduction (0-D field)
+            self._store_continuity(i, acc, n)
 
     @ti.func
     def _pressure(self, i):
@@ -193,30 +236,44 @@ class Solver:
         self.a_max[None] = 0.0
         self.mu_max[None] = 0.0
         for i in range(self.ps.n_fluid):
-            acc = ti.Struct(a=ti.Vector([0.0, -self.g]), mu=0.0)
+            acc = self._sums(i)
             self.grid.for_neighbours(i, self._momentum_pair, acc)
-            self.ps.a[i] = acc.a
-            ti.atomic_max(self.a_max[None], acc.a.norm())  # per-thread reductions (0-D fields)
-            ti.atomic_max(self.mu_max[None], acc.mu)
+            self._store_momentum(i, acc)
 
     @ti.kernel
-    def _update_motion(self, dt: float) -> float:
-        """u <- u + dt a, x <- x + dt (u + XSPH); returns the next time step."""
+    def _rates(self):
+        """The leapfrog integrator's one pass: continuity, XSPH and momentum together."""
+        self.most_neighbours[None] = 0
+        self.a_max[None] = 0.0
+        self.mu_max[None] = 0.0
+        for i in range(self.ps.n_fluid):
+            acc = self._sums(i)
+            n = self.grid.for_neighbours(i, self._rates_pair, acc)
+            self._store_continuity(i, acc, n)
+            self._store_momentum(i, acc)
+
+    @ti.func
+    def _damped(self, u, x, dt):
+        """u after the damping zone's drag over dt (implicit, so any rate is stable)."""
+        v = u
+        if ti.static(self.absorb):
+            v /= 1.0 + dt * damping_rate(x[0], self.absorber_start, self.absorber_end,
+                                         self.absorber_gamma)
+        return v
+
+    @ti.func
+    def _shift(self, i, u, dt):
+        """Particle shifting of fluid particle i (velocity u) over dt, with its correction."""
         ps = self.ps
-        for i in range(ps.n_fluid):
-            u = ps.u[i] + dt * ps.a[i]
-            if ti.static(self.absorb):
-                u /= 1.0 + dt * damping_rate(ps.x[i][0], self.absorber_start,
-                                             self.absorber_end, self.absorber_gamma)
-            ps.u[i] = u
-            ps.x[i] += dt * (u + ps.u_xsph[i])
-            if ti.static(self.shifting):
-                dr = shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
-                ps.x[i] += dr
-                if ti.static(self.shifting_correct):  # u and rho where the particle lands
-                    ps.u[i] += ps.grad_u[i] @ dr
-                    ps.rho[i] += ps.grad_rho[i].dot(dr)
-                    self._pressure(i)
+        dr = shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+        ps.x[i] += dr
+        if ti.static(self.shifting_correct):  # u and rho where the particle lands
+            ps.u[i] += ps.grad_u[i] @ dr
+            ps.rho[i] += ps.grad_rho[i].dot(dr)
+            self._pressure(i)
+
+    @ti.func
+    def _next_dt(self):
         # dt = CFL min(sqrt(h / max|a|), h / (c0 + h max mu)) (Monaghan & Kos 1999, as in
         # DualSPHysics; docs/references.md 4.7), and at most 0.125 h^2 / nu (Morris 1997, 4.12)
         dt_force = ti.sqrt(self.h / ti.max(self.a_max[None], 1e-12))
@@ -224,18 +281,65 @@ class Solver:
         return ti.min(self.cfl * ti.min(dt_force, dt_cv),
                       0.125 * self.h**2 / ti.max(self.nu, 1e-12))
 
+    @ti.kernel
+    def _update_motion(self, dt: float) -> float:
+        """u <- u + dt a, x <- x + dt (u + XSPH); returns the next time step."""
+        ps = self.ps
+        for i in range(ps.n_fluid):
+            u = self._damped(ps.u[i] + dt * ps.a[i], ps.x[i], dt)
+            ps.u[i] = u
+            ps.x[i] += dt * (u + ps.u_xsph[i])
+            if ti.static(self.shifting):
+                self._shift(i, u, dt)
+        return self._next_dt()
+
+    @ti.kernel
+    def _predict(self, dt: float):
+        """The one-pass step's predictor: keep u and rho, then move x by dt (half a step) with
+        u, and predict u and rho at the half step with the rates of the last evaluation."""
+        ps = self.ps
+        for i in range(ps.n_fluid):
+            ps.u0[i], ps.rho0[i] = ps.u[i], ps.rho[i]
+            ps.x[i] += dt * (ps.u[i] + ps.u_xsph[i])
+            ps.u[i] = self._damped(ps.u[i] + dt * ps.a[i], ps.x[i], dt)
+            ps.rho[i] += dt * ps.drho[i]
+            self._pressure(i)
+
+    @ti.kernel
+    def _correct(self, dt: float) -> float:
+        """The one-pass step's corrector: u and rho advanced by dt with the rates at the half
+        step, x by the second half step with the new u; returns the next time step."""
+        ps = self.ps
+        for i in range(ps.n_fluid):
+            u = self._damped(ps.u0[i] + dt * ps.a[i], ps.x[i], dt)
+            ps.u[i] = u
+            ps.x[i] += 0.5 * dt * (u + ps.u_xsph[i])
+            ps.rho[i] = ps.rho0[i] + dt * ps.drho[i]
+            self._pressure(i)
+            if ti.static(self.shifting):
+                self._shift(i, u, dt)
+        return self._next_dt()
+
     def step(self, dt_max: float = math.inf) -> float:
         """Advance by one time step (at most dt_max); returns the dt taken."""
         dt = min(self.dt, dt_max)
-        X, U, A = self._paddle(self.t)
         if self.steps % REORDER_EVERY == 0:  # 0. order
             self.grid.sort_fluid()
-        self.walls.make_ghosts(X, U, A)  # 1. walls
-        self.grid.build()  # 2. neighbours
-        self._continuity()  # 3. continuity
-        self._update_density(dt, A)  # 4. density
-        self._momentum()  # 5. momentum
-        self.dt = self._update_motion(dt)  # 6. motion, 7. time step
+        if self.leapfrog:
+            self._predict(0.5 * dt)
+            X, U, A = self._paddle(self.t + 0.5 * dt)
+            self.walls.make_ghosts(X, U, A)
+            self.grid.build()
+            self._rates()
+            self.dt = self._correct(dt)
+        else:
+            X, U, A = self._paddle(self.t)
+            self.walls.make_ghosts(X, U, A)  # 1. walls
+            self.grid.build()  # 2. neighbours
+            self._continuity()  # 3. continuity
+            self._update_density(dt, A)  # 4. density
+            self._momentum()  # 5. momentum
+            self.dt = self._update_motion(dt)  # 6. motion, 7. time step
         self.t += dt
         self.steps += 1
         return dt
@@ -244,15 +348,20 @@ class Solver:
         """The state a resumed run needs to continue bit for bit: the fluid fields in their
         memory order (with ``id``), and the clock."""
         ps, nf = self.ps, self.ps.n_fluid
-        out = {k: f.to_numpy()[:nf] for k, f in (("x", ps.x), ("u", ps.u), ("rho", ps.rho),
-                                                 ("id", ps.id))}
+        fields = [("x", ps.x), ("u", ps.u), ("rho", ps.rho), ("id", ps.id)]
+        if self.leapfrog:  # its predictor starts from the rates of the last evaluation
+            fields += [("a", ps.a), ("drho", ps.drho), ("u_xsph", ps.u_xsph)]
+        out = {k: f.to_numpy()[:nf] for k, f in fields}
         return out | {"t": np.float64(self.t), "dt": np.float64(self.dt),
                       "steps": np.int64(self.steps)}
 
     def restore(self, state: dict):
         """Put the fluid back to a checkpointed state (ghosts follow at the next step)."""
         ps, nf = self.ps, self.ps.n_fluid
-        for name, field in (("x", ps.x), ("u", ps.u), ("rho", ps.rho)):
+        for name, field in (("x", ps.x), ("u", ps.u), ("rho", ps.rho), ("a", ps.a),
+                            ("drho", ps.drho), ("u_xsph", ps.u_xsph)):
+            if name not in state:
+                continue
             full = field.to_numpy()
             full[:nf] = state[name]
             field.from_numpy(full)
