@@ -86,7 +86,6 @@ def test_preflight_report(capsys, taichi_cpu):
     assert info["breaker_predicted"] == "spilling" and "spilling" in out
 
 
-@pytest.mark.parametrize("integrator", ("symplectic_euler", "leapfrog"))
 def test_interrupt_and_resume_is_bitwise(run_small, taichi_cpu, tmp_path, integrator):
     """A run stopped after 150 steps and resumed from its checkpoint ends with the same bits
     as the run that was never stopped (CPU backend, fixed thread count), and its gauge file
@@ -97,7 +96,7 @@ def test_interrupt_and_resume_is_bitwise(run_small, taichi_cpu, tmp_path, integr
 
     overrides = ["numerics.dx=0.01", "geometry.water_depth=0.2", "geometry.height=0.35",
                  "geometry.length=2.5", "wave.H=0.05", "absorber.start=1.5",
-                 f'numerics.integrator="{integrator}"',
+                 *integrator,
                  "gauges.x=[0.5]", "case.t_end=0.12", "case.snapshot_every=0.04"]
     cfg = load_case("stokes", overrides)
     whole = run_case(cfg, tmp_path / "whole", progress=False)

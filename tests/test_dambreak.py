@@ -5,7 +5,6 @@ same bits."""
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from taichi_sph.rundir import load_snapshot
 
@@ -15,13 +14,6 @@ MARTIN_MOYCE = Path(__file__).parent / "data" / "martin_moyce_1952.csv"
 # Martin & Moyce shifted each run's clock so that its front passes Z = 1.44 at T = 1.19
 # (Table 2: "T normalized at this value of Z"); the comparison does the same to ours.
 MM_Z_NORM, MM_T_NORM = 1.44, 1.19
-INTEGRATORS = ("symplectic_euler", "leapfrog")
-
-
-def _integrator(name):
-    """The override that picks a time integrator (none for the default: the cached default
-    run is shared with the other tests)."""
-    return () if name == "symplectic_euler" else (f'numerics.integrator="{name}"',)
 
 
 def _fronts(out, summary):
@@ -34,12 +26,11 @@ def _fronts(out, summary):
     return np.array(t), np.array(front)
 
 
-@pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_walls_hold_and_mass_is_conserved(run_small, integrator):
     """No fluid particle crosses a wall or leaves the tank (the run's health check would stop
     it as unstable), mass is exact and the volume changes by under 1 % (weak compressibility),
     with either time integrator."""
-    out, summary, cfg = run_small(*CASE, *_integrator(integrator))
+    out, summary, cfg = run_small(*CASE, *integrator)
     assert summary["status"] == "completed"
     assert summary["fluid_particles_lost"] == 0 and summary["mass_error"] == 0.0
     assert abs(summary["volume_error"]) < 0.01
@@ -75,7 +66,6 @@ def _martin_moyce():
     return {k: tuple(np.array(v).T) for k, v in data.items()}
 
 
-@pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_front_follows_martin_moyce_1952(run_small, integrator):
     """The surge front, as Z = x/a against T = t sqrt(2 g/a) (a the column width, n^2 = 2 as in
     the experiment), follows Martin & Moyce's (1952) measured front for a = 2.25 in within 5 %
@@ -94,8 +84,8 @@ def test_front_follows_martin_moyce_1952(run_small, integrator):
     by 0.175. Points before T = 0.8 are left out: the front has moved under 0.25 a (5 particle
     spacings) there, with a single snapshot in between, so they measure the dx/2 offset and
     the interpolation rather than the flow. Both time integrators (symplectic Euler and the
-    one-pass predictor-corrector) are held to the same limits: they solve the same equations."""
-    out, summary, cfg = run_small(*CASE, *_integrator(integrator))
+    one-pass leapfrog) are held to the same limits: they solve the same equations."""
+    out, summary, cfg = run_small(*CASE, *integrator)
     a, H = cfg["geometry"]["column_width"], cfg["geometry"]["column_height"]
     assert abs(H / a - 2.0) < 1e-9  # the data are for n^2 = 2
     t, front = _fronts(out, summary)

@@ -1,19 +1,11 @@
 """Still water in a closed tank must stay at rest and hydrostatic (cases/still_water.toml)."""
 
 import numpy as np
-import pytest
 
 from taichi_sph.analysis.surface import free_surface
 from taichi_sph.rundir import load_snapshot
 
 G, RHO0 = 9.81, 1000.0
-INTEGRATORS = ("symplectic_euler", "leapfrog")
-
-
-def _integrator(name):
-    """The override that picks a time integrator (none for the default, so that the cached
-    default run is shared with the other tests)."""
-    return () if name == "symplectic_euler" else (f'numerics.integrator="{name}"',)
 
 
 def _last(run):
@@ -23,14 +15,13 @@ def _last(run):
     return summary, cfg, snap["pos"][fluid], snap["vel"][fluid], snap["p"][fluid]
 
 
-@pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_stays_at_rest(run_small, integrator):
     """After 1 s (two sloshing periods of the tank's first mode) the largest speed is below
     1 % of the shallow-water speed sqrt(g d): the hydrostatic start and the hydrostatic ghost
     pressure leave no force out of balance (WCSPH noise at c0 = 10 sqrt(g d) is ~0.1 %), with
     either time integrator."""
     summary, cfg, x, u, p = _last(run_small("still_water", "numerics.dx=0.02", "case.t_end=1.0",
-                                            *_integrator(integrator)))
+                                            *integrator))
     d = cfg["geometry"]["water_depth"]
     assert summary["status"] == "completed"
     assert np.linalg.norm(u, axis=1).max() < 0.01 * np.sqrt(G * d)
@@ -48,13 +39,12 @@ def test_hydrostatic_pressure(run_small):
     assert abs(p[bed].mean() / (RHO0 * G * (d - dx / 2)) - 1) < 0.03
 
 
-@pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_surface_stays_level(run_small, integrator):
     """The free surface (kernel-weighted fluid fraction = 1/2, gauges.py) stays at the still
     water depth d within dx/4 everywhere along the tank: no initial surface drop, with either
     time integrator."""
     summary, cfg, x, u, p = _last(run_small("still_water", "numerics.dx=0.02", "case.t_end=1.0",
-                                            *_integrator(integrator)))
+                                            *integrator))
     d, dx = cfg["geometry"]["water_depth"], cfg["numerics"]["dx"]
     xs = np.linspace(0.1, cfg["geometry"]["length"] - 0.1, 9)
     eta = free_surface(x, dx, xs, h=summary["h"]) - d

@@ -183,7 +183,8 @@ class Solver:
         return ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
                          div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
                          grad_rho=ti.Vector([0.0, 0.0]), A=ti.Matrix.zero(float, 2, 2),
-                         a=ti.Vector([0.0, -self.g]), mu=0.0, L=self.ps.L[i])
+                         a=ti.Vector([0.0, -self.g]), mu=0.0,
+                         L=self.ps.L[i] if ti.static(self.kgc) else ti.Matrix.zero(float, 2, 2))
 
     @ti.func
     def _store_continuity(self, i, acc, n):
