@@ -146,7 +146,11 @@ def build(cfg: dict) -> Setup:
     dx = num["dx"]
     h = num["h_over_dx"] * dx
     kind = cfg["case"]["geometry"]
-    length, height, d = geo["length"], geo["height"], geo["water_depth"]
+    height, d = geo["height"], geo["water_depth"]
+    # An end wall stands dx/2 beyond the last lattice column, as the bed below the first row:
+    # the length is rounded down to whole dx (by less than dx), else a gap of up to 1.5 dx
+    # between the water and the wall's ghosts would make the water slump into it at the start.
+    length = dx * np.floor(geo["length"] / dx + 1e-6)
     if kind == "dambreak":
         walls = _box_walls(length, height)
         fluid = lattice(0.0, geo["column_width"], 0.0, geo["column_height"], dx)

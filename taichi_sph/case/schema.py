@@ -78,9 +78,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "ghost_pressure": Key(str, "hydrostatic", "ghost pressure: the fluid particle's own "
                               "('copy', as the paper) or plus the hydrostatic difference",
                               choices=("hydrostatic", "copy")),
-        "shifting": Key(str, "none", "particle shifting (Lind et al. 2012), against disorder",
-                        choices=("none", "fickian")),
-        "shifting_A": Key(float, 2.0, "shifting coefficient A of D = A h |u| dt (Skillen 2013)",
+        "shifting": Key(str, "none", "particle shifting against disorder: Lind et al. (2012) "
+                        "or the delta-plus shift of Sun et al. (2017)",
+                        choices=("none", "fickian", "delta_plus")),
+        "shifting_A": Key(float, 2.0, "coefficient A of the Fickian shift's D = A h |u| dt "
+                          "(Skillen 2013)",
                           lo=0.0, hi=6.0),
         "shifting_correct": Key(bool, True, "give a shifted particle the velocity and density "
                                 "of where it lands (Lind et al. 2012)"),

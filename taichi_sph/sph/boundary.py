@@ -149,6 +149,17 @@ class Walls:
         self.ghost_seg[slot] = s
 
     @ti.func
+    def wall_normal(self, i):
+        """How many walls mirror fluid particle i this step, and the normal of one of them."""
+        count, normal = 0, ti.Vector([0.0, 0.0])
+        for g in range(self.n_groups):
+            s = self.mirror[i, g]
+            if s >= 0:
+                _, _, normal = self.segment(s)
+                count += 1
+        return count, normal
+
+    @ti.func
     def ghost_state(self, A):
         """Density and pressure of the live ghosts from their fluid particle (the paddle's
         acceleration A enters the hydrostatic difference)."""

@@ -45,6 +45,9 @@ class Particles:
         self.div_r = ti.field(real, nf)        # divergence of position (shifting.py)
         self.grad_u = ti.Matrix.field(2, 2, real, nf)  # velocity gradient (shifting.py)
         self.grad_rho = ti.field(vec, nf)      # density gradient (shifting.py)
+        self.on_surface = ti.field(ti.i32, nf)     # 1 on the free surface, last step (shifting.py)
+        self.on_surface_next = ti.field(ti.i32, nf)  # the same, found in this step's pass
+        self.towards_surface = ti.field(vec, nf)  # towards the surface neighbours (shifting.py)
         self.L = ti.Matrix.field(2, 2, real, nf)  # gradient correction (gradient_correction.py)
         self.u0, self.rho0 = ti.field(vec, nf), ti.field(real, nf)  # u, rho at a step's start
         # scratch for reordering, and the order itself
@@ -94,10 +97,11 @@ class Particles:
                 self._real[k] = f[self.perm[k]]
             for k in range(self.n_fluid):
                 f[k] = self._real[k]
-        for k in range(self.n_fluid):
-            self._int[k] = self.id[self.perm[k]]
-        for k in range(self.n_fluid):
-            self.id[k] = self._int[k]
+        for f in ti.static((self.id, self.on_surface)):
+            for k in range(self.n_fluid):
+                self._int[k] = f[self.perm[k]]
+            for k in range(self.n_fluid):
+                f[k] = self._int[k]
 
     def fluid_arrays(self, **fields) -> dict:
         """Fluid fields as numpy arrays in the order of ``id`` (the run's original order)."""

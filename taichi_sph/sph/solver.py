@@ -36,7 +36,14 @@ from .kernel import KAPPA
 from .kinds import Kind
 from .neighbours import REORDER_EVERY, NeighbourGrid
 from .particles import Particles
-from .shifting import gradient_terms, shift
+from .shifting import (
+    LAMBDA_SURFACE,
+    gradient_terms,
+    plus_shift,
+    plus_term,
+    shift,
+    smallest_eigenvalue,
+)
 from .viscosity import PHI2_OVER_H2, artificial_viscosity, laminar_viscosity
 from .xsph import xsph
 
@@ -66,9 +73,11 @@ class Solver:
         self.diffusion = num["density_diffusion"] == "fourtakas"
         self.delta = num["delta"]
         self.cfl = num["cfl"]
-        self.shifting, self.shifting_A = num["shifting"] == "fickian", num["shifting_A"]
-        self.shifting_correct = self.shifting and num["shifting_correct"]
+        self.shifting, self.shifting_A = num["shifting"], num["shifting_A"]
+        self.shifting_correct = self.shifting != "none" and num["shifting_correct"]
+        self.u_ref = setup.u_ref
         self.kgc = num["gradient_correction"] == "kgc"
+        self.moments = self.kgc or self.shifting == "delta_plus"  # A_i is summed
         self.leapfrog = num["integrator"] == "leapfrog"
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
@@ -96,6 +105,10 @@ class Solver:
         self.ps.load(setup.fluid_pos, rho, rho * self.dx**2, setup.boundary_pos,
                      setup.boundary_kind)
         self._update_pressure()
+        if self.shifting == "delta_plus":  # the surface flags the first step reads
+            self.walls.make_ghosts(*self._paddle(0.0))
+            self.grid.build()
+            self._find_surface()
 
     def hydrostatic_density(self, pos: np.ndarray) -> np.ndarray:
         """Density that holds still water at rest: p = rho0 g (surface - y), eq. 8 inverted."""
@@ -124,14 +137,19 @@ class Solver:
                                               1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
                                               self.delta, self.h, self.c0, self.rho0, self.g)
             acc.xsph += xsph(u_ij, ps.m[j], 2.0 / (ps.rho[i] + ps.rho[j]), w)
-            if ti.static(self.shifting):
+            if ti.static(self.shifting == "fickian"):
                 acc.grad_C += ps.V[j] * gW
                 acc.div_r -= ps.V[j] * r_ij.dot(gW)
+            if ti.static(self.shifting == "delta_plus"):
+                acc.grad_C += plus_term(ps.V[j], w, self.W_dx, gW)
+                if ps.kind[j] == Kind.FLUID:  # noqa: SIM102 (Taichi's `and` reads both sides)
+                    if ps.on_surface[j]:  # a surface particle of the last step
+                        acc.towards_surface -= w * r_ij
             if ti.static(self.shifting_correct):
                 g_u, g_rho = gradient_terms(ps.V[j], -u_ij, ps.rho[j] - ps.rho[i], gW)
                 acc.grad_u += g_u
                 acc.grad_rho += g_rho
-            if ti.static(self.kgc):
+            if ti.static(self.moments):
                 acc.A += moment_term(ps.V[j], r_ij, gW)  # gradient_correction.py
 
     @ti.func
@@ -182,7 +200,8 @@ class Solver:
         """The sums a neighbour pass accumulates for fluid particle i (gravity in du/dt)."""
         return ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
                          div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
-                         grad_rho=ti.Vector([0.0, 0.0]), A=ti.Matrix.zero(float, 2, 2),
+                         grad_rho=ti.Vector([0.0, 0.0]), towards_surface=ti.Vector([0.0, 0.0]),
+                         A=ti.Matrix.zero(float, 2, 2),
                          a=ti.Vector([0.0, -self.g]), mu=0.0,
                          L=self.ps.L[i] if ti.static(self.kgc) else ti.Matrix.zero(float, 2, 2))
 
@@ -190,8 +209,11 @@ class Solver:
     def _store_continuity(self, i, acc, n):
         self.ps.drho[i] = acc.drho
         self.ps.u_xsph[i] = self.eps * acc.xsph
-        if ti.static(self.shifting):
+        if ti.static(self.shifting == "fickian"):
             self.ps.grad_C[i], self.ps.div_r[i] = acc.grad_C, acc.div_r
+        if ti.static(self.shifting == "delta_plus"):
+            self.ps.grad_C[i], self.ps.towards_surface[i] = acc.grad_C, acc.towards_surface
+            self.ps.on_surface_next[i] = smallest_eigenvalue(acc.A) < LAMBDA_SURFACE
         if ti.static(self.shifting_correct):
             self.ps.grad_u[i], self.ps.grad_rho[i] = acc.grad_u, acc.grad_rho
         if ti.static(self.kgc):
@@ -211,6 +233,21 @@ class Solver:
             acc = self._sums(i)
             n = self.grid.for_neighbours(i, self._continuity_pair, acc)
             self._store_continuity(i, acc, n)
+
+    @ti.func
+    def _moment_pair(self, i, j, r_ij, r2, acc: ti.template()):
+        if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
+            inv_r = ti.rsqrt(r2)
+            _, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
+            acc.A += moment_term(self.ps.V[j], r_ij, gW)
+
+    @ti.kernel
+    def _find_surface(self):
+        """The delta-plus shift's surface flags (shifting.py) of the state as it is."""
+        for i in range(self.ps.n_fluid):
+            acc = self._sums(i)
+            self.grid.for_neighbours(i, self._moment_pair, acc)
+            self.ps.on_surface[i] = smallest_eigenvalue(acc.A) < LAMBDA_SURFACE
 
     @ti.func
     def _pressure(self, i):
@@ -266,7 +303,14 @@ class Solver:
     def _shift(self, i, u, dt):
         """Particle shifting of fluid particle i (velocity u) over dt, with its correction."""
         ps = self.ps
-        dr = shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+        dr = ti.Vector([0.0, 0.0])
+        if ti.static(self.shifting == "fickian"):
+            dr = shift(ps.grad_C[i], ps.div_r[i], u, dt, self.shifting_A, self.h)
+        else:
+            n_walls, wall_normal = self.walls.wall_normal(i)
+            dr = plus_shift(ps.grad_C[i], ps.on_surface_next[i], ps.towards_surface[i],
+                            n_walls, wall_normal, self.u_ref, dt, self.h)
+            ps.on_surface[i] = ps.on_surface_next[i]
         ps.x[i] += dr
         if ti.static(self.shifting_correct):  # u and rho where the particle lands
             ps.u[i] += ps.grad_u[i] @ dr
@@ -290,7 +334,7 @@ class Solver:
             u = self._damped(ps.u[i] + dt * ps.a[i], ps.x[i], dt)
             ps.u[i] = u
             ps.x[i] += dt * (u + ps.u_xsph[i])
-            if ti.static(self.shifting):
+            if ti.static(self.shifting != "none"):
                 self._shift(i, u, dt)
         return self._next_dt()
 
@@ -317,7 +361,7 @@ class Solver:
             ps.x[i] += 0.5 * dt * (u + ps.u_xsph[i])
             ps.rho[i] = ps.rho0[i] + dt * ps.drho[i]
             self._pressure(i)
-            if ti.static(self.shifting):
+            if ti.static(self.shifting != "none"):
                 self._shift(i, u, dt)
         return self._next_dt()
 
@@ -352,6 +396,8 @@ class Solver:
         fields = [("x", ps.x), ("u", ps.u), ("rho", ps.rho), ("id", ps.id)]
         if self.leapfrog:  # its predictor starts from the rates of the last evaluation
             fields += [("a", ps.a), ("drho", ps.drho), ("u_xsph", ps.u_xsph)]
+        if self.shifting == "delta_plus":  # the surface flags of the last step
+            fields += [("on_surface", ps.on_surface)]
         out = {k: f.to_numpy()[:nf] for k, f in fields}
         return out | {"t": np.float64(self.t), "dt": np.float64(self.dt),
                       "steps": np.int64(self.steps)}
@@ -360,7 +406,8 @@ class Solver:
         """Put the fluid back to a checkpointed state (ghosts follow at the next step)."""
         ps, nf = self.ps, self.ps.n_fluid
         for name, field in (("x", ps.x), ("u", ps.u), ("rho", ps.rho), ("a", ps.a),
-                            ("drho", ps.drho), ("u_xsph", ps.u_xsph)):
+                            ("drho", ps.drho), ("u_xsph", ps.u_xsph),
+                            ("on_surface", ps.on_surface)):
             if name not in state:
                 continue
             full = field.to_numpy()
