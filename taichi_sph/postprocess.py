@@ -13,8 +13,8 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
     """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
     an unstable run's records end early. What applies follows from summary.json: the Stokes
     check and the velocity field for a flume without beach, the breaker and run-up analyses
-    for a beach, the wave statistics of every wave run with gauges, and the reflection
-    analysis where the case names its gauges."""
+    for a beach, the wave statistics of every wave run with gauges, the ring-down of a
+    tank's standing wave, and the reflection analysis where the case names its gauges."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     case = _case_output(run_dir)
@@ -36,6 +36,10 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
         analyze_runup(run_dir)
         breaker_figures(run_dir)
         plot_runup(run_dir)
+    if analyze and summary.get("standing_wave") and summary.get("gauges"):
+        from .analysis.standing_wave import analyze_standing_wave
+
+        analyze_standing_wave(run_dir)
     if analyze and summary.get("wave") and summary.get("gauges"):
         from .analysis.wave_statistics import analyze_wave_statistics
 

@@ -3,6 +3,8 @@ the field, its value and the limit (raised as CaseError)."""
 
 from __future__ import annotations
 
+import math
+
 from ..waves.theory import breaking_limit_height, wavelength
 from .schema import CaseError
 from .wave import learning_window, paddle_travel, wave_height
@@ -31,6 +33,24 @@ def check_reflection_gauges(cfg: dict) -> None:
                         f"reflected waves")
 
 
+STANDING_KA_MAX = 0.3  # a linear standing wave: k a well below its limit, about 0.7
+
+
+def check_standing_wave(cfg: dict, depth: float) -> None:
+    """A standing wave belongs in a tank, below its linear limit and lower than the water."""
+    a = cfg["standing_wave"]["amplitude"]
+    if a <= 0:
+        return
+    if cfg["case"]["geometry"] != "tank":
+        _fail("standing_wave.amplitude", a, "a standing wave needs case.geometry = 'tank'")
+    k = cfg["standing_wave"]["half_wavelengths"] * math.pi / cfg["geometry"]["length"]
+    if k * a > STANDING_KA_MAX:
+        _fail("standing_wave.amplitude", a, f"too steep for a linear standing wave: k a must "
+              f"be <= {STANDING_KA_MAX}, a <= {STANDING_KA_MAX / k:.4g} m")
+    if a >= depth / 2:
+        _fail("standing_wave.amplitude", a, f"must be < half the water depth, {depth / 2:g} m")
+
+
 def check_physics(cfg: dict) -> None:
     check_reflection_gauges(cfg)
     geo, num, kind = cfg["geometry"], cfg["numerics"], cfg["case"]["geometry"]
@@ -54,6 +74,7 @@ def check_physics(cfg: dict) -> None:
     if depth / dx < 8:
         _fail("numerics.dx", dx, f"too coarse: needs at least 8 particles over the water "
               f"depth, dx <= {depth / 8:g} m")
+    check_standing_wave(cfg, depth)
     if kind != "flume":
         return
     w = cfg["wave"]

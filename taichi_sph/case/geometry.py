@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..sph.kinds import Kind
-from ..waves.theory import G
+from ..waves.theory import G, standing_wave_frequency, standing_wave_velocity
 from .wave import paddle_travel
 
 
@@ -52,6 +52,8 @@ class Setup:
     still_water_level: float | None
     u_ref: float
     depth: float
+    fluid_vel: np.ndarray | None = None  # initial velocity (None: at rest)
+    standing_wave: dict | None = None  # a, k, sigma of a tank's initial standing wave
     boundary_pos: np.ndarray = field(init=False)
     boundary_kind: np.ndarray = field(init=False)
     spacing_over_dx: float = 0.5
@@ -147,6 +149,7 @@ def build(cfg: dict) -> Setup:
     h = num["h_over_dx"] * dx
     kind = cfg["case"]["geometry"]
     height, d = geo["height"], geo["water_depth"]
+    velocity = standing = None
     # An end wall stands dx/2 beyond the last lattice column, as the bed below the first row:
     # the length is rounded down to whole dx (by less than dx), else a gap of up to 1.5 dx
     # between the water and the wall's ghosts would make the water slump into it at the start.
@@ -160,6 +163,12 @@ def build(cfg: dict) -> Setup:
         walls = _box_walls(length, height)
         fluid = lattice(0.0, length, 0.0, d, dx)
         surface, swl, depth, u_ref = d, d, d, np.sqrt(G * d)
+        sw = cfg["standing_wave"]
+        if sw["amplitude"] > 0:
+            k = sw["half_wavelengths"] * np.pi / length
+            standing = {"a": sw["amplitude"], "k": k, "sigma": standing_wave_frequency(k, d),
+                        "half_wavelengths": sw["half_wavelengths"], "length": length}
+            velocity = standing_wave_velocity(fluid, sw["amplitude"], k, d)
     else:
         back = paddle_travel(cfg) + 4 * h
         paddle_top = geo["paddle_height"] or height
@@ -178,4 +187,5 @@ def build(cfg: dict) -> Setup:
         u_ref = num["u_ref"]
     return Setup(fluid_pos=fluid, walls=walls, dx=dx, domain=_domain(walls, h, height),
                  surface_level=surface, still_water_level=swl, u_ref=float(u_ref),
-                 depth=depth, spacing_over_dx=cfg["boundary"]["spacing_over_dx"])
+                 depth=depth, spacing_over_dx=cfg["boundary"]["spacing_over_dx"],
+                 fluid_vel=velocity, standing_wave=standing)

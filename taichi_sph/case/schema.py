@@ -102,6 +102,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "lj_p2": Key(int, 4, "Lennard-Jones exponent p2", lo=1),
         "no_slip": Key(bool, False, "walls no-slip in the viscous term, as the paper (false: "
                        "free-slip, docs/numerics.md)"),
+        "lj_from": Key(str, "particles", "where the Lennard-Jones force comes from: the "
+                       "boundary particles (the paper) or the wall line itself, as if "
+                       "smeared along it (no bumps between particles)",
+                       choices=("particles", "wall_line")),
         "spacing_over_dx": Key(float, 0.5, "boundary-particle spacing / dx (also r0 / dx)",
                                lo=0.1, hi=1.0),
     },
@@ -116,6 +120,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
                             lo=0.0),
         "absorption": Key(str, "none", "active absorption of returning waves at the paddle "
                           "(waves/absorption.py)", choices=("none", "active")),
+    },
+    "standing_wave": {
+        "amplitude": Key(float, 0.0, "tank: amplitude a of a linear standing wave, started "
+                         "from a flat surface with its largest velocity (0 = water at rest)",
+                         "m", lo=0.0),
+        "half_wavelengths": Key(int, 2, "tank: half wavelengths between the walls (the mode; "
+                                "k = n pi / length)", lo=1),
     },
     "absorber": {
         "start": Key(float, 0.0, "x where the damping zone begins (0 = none)", "m", lo=0.0),

@@ -164,6 +164,8 @@ def _initial_summary(cfg, setup, solver, motion, names) -> dict:
                      if cfg["absorber"]["start"] else None),
         "gauges": [{"name": n, "x": x} for n, x in zip(names, cfg["gauges"]["x"])],
         "wave": wave_info(cfg, motion),
+        "standing_wave": setup.standing_wave and {**setup.standing_wave, "d": setup.depth,
+                                                  "nu": cfg["numerics"]["nu"]},
         "snapshots": [],
     }
 

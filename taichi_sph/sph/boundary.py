@@ -7,6 +7,10 @@ j:
 
     F_ij = D [(r0 / r)^p1 - (r0 / r)^p2] r_ij / r^2    for r < r0, else 0
 
+or, with ``boundary.lj_from = "wall_line"`` (an option the paper does not have), the same
+formula at the particle's distance from the wall line, along its normal: a wall without the
+bumps that discrete boundary particles make (``line_force``).
+
 Ghosts: the mirror image x_g = x_i - 2 d_n n of fluid particle i across the nearest segment of
 each wall (d_n its distance, n the wall normal), with the fluid particle's mass and density.
 Their velocity relative to the wall is the fluid particle's with the normal component reversed,
@@ -147,6 +151,21 @@ class Walls:
         ps.kind[k] = Kind.GHOST
         self.ghost_of[slot] = i
         self.ghost_seg[slot] = s
+
+    @ti.func
+    def line_force(self, i, D, r0, p1: ti.template(), p2: ti.template()):
+        """The Lennard-Jones force on fluid particle i from the lines of the walls that
+        mirror it this step, each as if its boundary particles were smeared along it: the
+        pair formula at the particle's normal distance d_n, along the wall's normal, so that
+        a particle sliding along a wall feels no bumps (``boundary.lj_from = "wall_line"``)."""
+        f = ti.Vector([0.0, 0.0])
+        for g in range(self.n_groups):
+            s = self.mirror[i, g]
+            if s >= 0:
+                a, _, n = self.segment(s)
+                d_n = (self.ps.x[i] - a).dot(n)
+                f += lennard_jones(d_n * n, d_n, D, r0, p1, p2)
+        return f
 
     @ti.func
     def wall_normal(self, i):

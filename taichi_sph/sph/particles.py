@@ -60,8 +60,9 @@ class Particles:
         """Fluid, boundary and live ghost particles: the ones the neighbour grid holds."""
         return self.n_real + self.n_ghost[None]
 
-    def load(self, x_fluid, rho_fluid, m_fluid, x_boundary, kind_boundary):
-        """Fill the fields from numpy arrays, fluid at rest, no ghosts yet."""
+    def load(self, x_fluid, rho_fluid, m_fluid, x_boundary, kind_boundary, u_fluid=None):
+        """Fill the fields from numpy arrays, fluid at rest (or moving with u_fluid), no
+        ghosts yet."""
         nf, nb, n = self.n_fluid, self.n_boundary, self.n
         x = np.zeros((n, 2))
         x[:nf], x[nf:nf + nb] = x_fluid, x_boundary
@@ -74,7 +75,10 @@ class Particles:
         kind[:nf], kind[nf:nf + nb] = Kind.FLUID, kind_boundary
         real = self.np_real
         self.x.from_numpy(x.astype(real))
-        self.u.from_numpy(np.zeros((n, 2), real))
+        u = np.zeros((n, 2), real)
+        if u_fluid is not None:
+            u[:nf] = u_fluid
+        self.u.from_numpy(u)
         self.rho.from_numpy(rho.astype(real))
         self.m.from_numpy(m.astype(real))
         self.kind.from_numpy(kind)

@@ -82,6 +82,7 @@ class Solver:
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
+        self.lj_line = bnd["lj_from"] == "wall_line"
         ab = cfg.get("absorber", {})
         self.absorb = ab.get("start", 0.0) > 0.0 and motion is not None
         self.absorber_start = ab.get("start", 0.0)
@@ -103,7 +104,7 @@ class Solver:
         self.dt = self.cfl * self.h / self.c0
         rho = self.hydrostatic_density(setup.fluid_pos)
         self.ps.load(setup.fluid_pos, rho, rho * self.dx**2, setup.boundary_pos,
-                     setup.boundary_kind)
+                     setup.boundary_kind, setup.fluid_vel)
         self._update_pressure()
         if self.shifting == "delta_plus":  # the surface flags the first step reads
             self.walls.make_ghosts(*self._paddle(0.0))
@@ -184,7 +185,7 @@ class Solver:
             else:
                 acc.a -= ps.m[j] * P * gW
             acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
-        elif r2 < self.lj_r0**2:  # a wall or paddle particle
+        elif not ti.static(self.lj_line) and r2 < self.lj_r0**2:  # a wall or paddle particle
             acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
                                    self.lj_p1, self.lj_p2)
 
@@ -202,8 +203,17 @@ class Solver:
                          div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
                          grad_rho=ti.Vector([0.0, 0.0]), towards_surface=ti.Vector([0.0, 0.0]),
                          A=ti.Matrix.zero(float, 2, 2),
-                         a=ti.Vector([0.0, -self.g]), mu=0.0,
+                         a=ti.Vector([0.0, -self.g]) + self._wall_line_force(i), mu=0.0,
                          L=self.ps.L[i] if ti.static(self.kgc) else ti.Matrix.zero(float, 2, 2))
+
+    @ti.func
+    def _wall_line_force(self, i):
+        """Lennard-Jones from the wall lines (boundary.lj_from = "wall_line"), else 0: the
+        particles' form is summed pair by pair in the momentum pass."""
+        f = ti.Vector([0.0, 0.0])
+        if ti.static(self.lj_line):
+            f = self.walls.line_force(i, self.lj_D, self.lj_r0, self.lj_p1, self.lj_p2)
+        return f
 
     @ti.func
     def _store_continuity(self, i, acc, n):

@@ -337,3 +337,24 @@ def third_order_wavenumber(H, T, d, g=G):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if residual(mid) < 0 else (lo, mid)
     return 0.5 * (lo + hi)
+
+
+def standing_wave_frequency(k, d, g=G):
+    """Angular frequency sigma = sqrt(g k tanh kd) [rad/s] of a linear standing wave of
+    wavenumber k [rad/m] in depth d [m] (the dispersion relation of docs/references.md 1.1)."""
+    _check_positive(k=k, d=d, g=g)
+    return math.sqrt(g * k * math.tanh(k * d))
+
+
+def standing_wave_velocity(pos, a, k, d, g=G):
+    """Velocity [m/s] at points pos (N x 2, x from a wall, y from the bed) of the linear
+    standing wave eta = a cos(kx) sin(sigma t) at t = 0, when the surface is flat and the
+    water moves fastest (docs/references.md 1.8): from the potential
+    phi = a sigma / (k sinh kd) cosh(ky) cos(kx) cos(sigma t),
+    u = - a sigma cosh(ky) sin(kx) / sinh kd,  v = a sigma sinh(ky) cos(kx) / sinh kd.
+    Walls at x = 0 and at any multiple of pi / k see no normal velocity."""
+    sigma = standing_wave_frequency(k, d, g)
+    x, y = np.asarray(pos, float).T
+    s = a * sigma / math.sinh(k * d)
+    return np.column_stack([-s * np.cosh(k * y) * np.sin(k * x),
+                            s * np.sinh(k * y) * np.cos(k * x)])

@@ -1,0 +1,70 @@
+"""The standing-wave tank (cases/standing_wave.toml, analysis/standing_wave.py): the initial
+state is the linear standing wave of theory, the ring-down fit recovers a known decay, and the
+scheme rings at the frequency of linear dispersion while losing energy, never gaining it."""
+
+import math
+
+import numpy as np
+import pytest
+
+from taichi_sph.analysis.standing_wave import fit_decay
+from taichi_sph.waves.theory import standing_wave_frequency, standing_wave_velocity
+
+K, D, A = 2 * math.pi / 0.976, 0.4, 0.02
+
+
+def test_initial_velocity_is_the_standing_wave():
+    """The velocity field has no divergence (incompressible), no normal component at walls
+    x = 0 and x = L (u = 0 there) or at the bed (v = 0), and at the surface v = a sigma cos kx,
+    the rate of rise of eta = a cos(kx) sin(sigma t) at t = 0 (the kinematic condition).
+    Checked by central differences of step 1e-5 m: 1e-6 relative is their truncation error."""
+    sigma = standing_wave_frequency(K, D)
+    xs = np.linspace(0.05, 0.9, 7)
+    ys = np.linspace(0.05, 0.35, 5)
+    X, Y = np.meshgrid(xs, ys)
+    p, e = np.column_stack([X.ravel(), Y.ravel()]), 1e-5
+    dudx = (standing_wave_velocity(p + [e, 0], A, K, D)[:, 0]
+            - standing_wave_velocity(p - [e, 0], A, K, D)[:, 0]) / (2 * e)
+    dvdy = (standing_wave_velocity(p + [0, e], A, K, D)[:, 1]
+            - standing_wave_velocity(p - [0, e], A, K, D)[:, 1]) / (2 * e)
+    scale = A * sigma * K / math.sinh(K * D) * math.cosh(K * D)
+    assert np.abs(dudx + dvdy).max() < 1e-6 * scale
+    walls = standing_wave_velocity(np.array([[0.0, 0.2], [2 * math.pi / K, 0.3]]), A, K, D)
+    assert np.abs(walls[:, 0]).max() < 1e-12
+    assert np.abs(standing_wave_velocity(np.array([[0.3, 0.0]]), A, K, D)[:, 1]).max() == 0
+    top = standing_wave_velocity(np.column_stack([xs, np.full_like(xs, D)]), A, K, D)
+    assert top[:, 1] == pytest.approx(A * sigma * np.cos(K * xs), rel=1e-12, abs=1e-15)
+
+
+def test_fit_recovers_a_ring_down():
+    """A record exp(- gamma t) (A sin sigma t + B cos sigma t) + c, sampled every 0.01 s for 8 s:
+    gamma and sigma come back to 1e-6 relative (the golden-section search's tolerance), and with
+    white noise of 5 % of the amplitude within 8 % and 0.1 %: 3.5 and 5 standard errors
+    (2.2 % and 0.018 %, the spread over 40 noise records)."""
+    t = np.arange(0, 8.0, 0.01)
+    gamma, sigma = 0.045, 7.86
+    eta = np.exp(-gamma * t) * (0.018 * np.sin(sigma * t) + 0.004 * np.cos(sigma * t)) - 0.001
+    fit = fit_decay(t, eta)
+    assert fit["gamma"] == pytest.approx(gamma, rel=1e-6)
+    assert fit["sigma"] == pytest.approx(sigma, rel=1e-6)
+    assert fit["amplitude0"] == pytest.approx(math.hypot(0.018, 0.004), rel=1e-6)
+    noisy = eta + 0.05 * 0.0184 * np.random.default_rng(1).standard_normal(len(t))
+    fit = fit_decay(t, noisy)
+    assert fit["gamma"] == pytest.approx(gamma, rel=0.08)
+    assert fit["sigma"] == pytest.approx(sigma, rel=0.001)
+
+
+def test_tank_rings_at_the_linear_frequency_and_loses_energy(run_small):
+    """Three periods of the standing wave at dx = 0.02 m (ka = 0.13): it rings at sigma of
+    linear dispersion within 2 % (the second-order frequency correction of a standing wave
+    at this steepness is under 1 %; the scheme's own dispersion at dx = 0.016 m measured
+    0.5 % low), starts at its amplitude within 5 % (the gauge reads a displaced lattice
+    within 0.5 %), and its amplitude decays at no less than viscosity's 2 nu k^2 (less 20 %
+    for a fit over three periods): a scheme that created energy, or a fit that read it so,
+    would fail. The decay itself is what docs/waves.md tabulates, not a pass mark."""
+    out, summary, cfg = run_small("standing_wave", "numerics.dx=0.02", "case.t_end=2.4")
+    m = summary["standing_wave"]["measured"]
+    assert summary["status"] == "completed" and m["gauge"] == "g2"
+    assert abs(m["sigma_over_theory"] - 1) < 0.02
+    assert abs(m["amplitude0_over_a"] - 1) < 0.05
+    assert m["gamma"] > 0.8 * m["gamma_viscous"]
