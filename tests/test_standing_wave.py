@@ -68,3 +68,14 @@ def test_tank_rings_at_the_linear_frequency_and_loses_energy(run_small):
     assert abs(m["sigma_over_theory"] - 1) < 0.02
     assert abs(m["amplitude0_over_a"] - 1) < 0.05
     assert m["gamma"] > 0.8 * m["gamma_viscous"]
+
+
+def test_group_velocity_of_wavenumber_is_that_of_the_period():
+    """The tank's group velocity, from k, is the flume's, from T, for the same wave: the two
+    forms of one formula agree to round-off (1e-12)."""
+    from taichi_sph.waves.theory import group_velocity, group_velocity_of_wavenumber, wavenumber
+
+    for T, d in ((0.8, 0.4), (2.0, 0.3), (0.5, 1.0)):
+        k = wavenumber(T, d)
+        assert group_velocity_of_wavenumber(k, d) == pytest.approx(group_velocity(T, d),
+                                                                   rel=1e-12)

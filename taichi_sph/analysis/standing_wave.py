@@ -10,11 +10,11 @@ its length (docs/waves.md).
 
 Fit (plain least squares over the whole record of one gauge): eta(t) = exp(- gamma t)
 (A sin sigma t + B cos sigma t) + c, linear in A, B and c for given gamma and sigma; sigma
-starts from the peak of the record's spectrum and gamma from 0, then each is found in turn by a
-golden-section search of the residual, three rounds. The gauge is the one nearest an
-antinode, where |cos kx| is largest (at least 0.7; gauges at a wall are not used, their kernel
-is cut off). Reads only summary.json (``standing_wave``) and gauges.csv; writes the block's
-``measured`` part.
+starts from the peak of the record's spectrum and gamma from 0, then each is found in turn by
+a bounded search of the residual (scipy's minimize_scalar), three rounds. The gauge is the
+one nearest an antinode, where |cos kx| is largest (at least 0.7; gauges at a wall are not
+used, their kernel is cut off). Reads only summary.json (``standing_wave``) and gauges.csv;
+writes the block's ``measured`` part.
 """
 
 from __future__ import annotations
@@ -23,8 +23,10 @@ import math
 from pathlib import Path
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ..rundir import RunDir, load_summary, read_gauges
+from ..waves.theory import group_velocity_of_wavenumber
 
 MIN_PERIODS = 3  # a decay rate needs a few periods
 ANTINODE_MIN = 0.7  # |cos kx| at the gauge used
@@ -38,24 +40,6 @@ def _linear_fit(t, eta, gamma, sigma):
     return coef, float(np.sqrt(np.mean((M @ coef - eta) ** 2)))
 
 
-def _golden(f, lo, hi, iters=60):
-    """The minimiser of a unimodal f on [lo, hi]."""
-    r = (math.sqrt(5) - 1) / 2
-    a, b = lo, hi
-    c, d = b - r * (b - a), a + r * (b - a)
-    fc, fd = f(c), f(d)
-    for _ in range(iters):
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - r * (b - a)
-            fc = f(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + r * (b - a)
-            fd = f(d)
-    return 0.5 * (a + b)
-
-
 def spectral_frequency(t, eta) -> float:
     """Angular frequency of the highest peak of the record's spectrum (zero-padded eight
     times; evenly sampled t)."""
@@ -66,6 +50,12 @@ def spectral_frequency(t, eta) -> float:
     return 2 * math.pi * f[1 + np.argmax(spectrum[1:])]
 
 
+def _minimiser(f, lo, hi) -> float:
+    """The minimiser of a unimodal f on [lo, hi] (bounded Brent search, to 1e-10)."""
+    return float(minimize_scalar(f, bounds=(lo, hi), method="bounded",
+                                 options={"xatol": 1e-10}).x)
+
+
 def fit_decay(t, eta) -> dict:
     """gamma [1/s], sigma [rad/s], the amplitude at t = 0 and the fit's rms residual [m] of a
     record eta(t) = exp(- gamma t) (A sin sigma t + B cos sigma t) + c."""
@@ -73,9 +63,9 @@ def fit_decay(t, eta) -> dict:
     sigma, gamma = spectral_frequency(t, eta), 0.0
     rate = 2.0 / (t[-1] - t[0])  # gamma beyond +-2 / record length is not a ring-down
     for _ in range(3):
-        gamma = _golden(lambda g, s=sigma: _linear_fit(t, eta, g, s)[1], -rate, rate)
-        sigma = _golden(lambda s, g=gamma: _linear_fit(t, eta, g, s)[1], 0.95 * sigma,
-                        1.05 * sigma)
+        gamma = _minimiser(lambda g, s=sigma: _linear_fit(t, eta, g, s)[1], -rate, rate)
+        sigma = _minimiser(lambda s, g=gamma: _linear_fit(t, eta, g, s)[1], 0.95 * sigma,
+                           1.05 * sigma)
     (A, B, c), rms = _linear_fit(t, eta, gamma, sigma)
     return {"gamma": gamma, "sigma": sigma, "amplitude0": math.hypot(A, B), "mean": c,
             "rms_residual": rms}
@@ -102,9 +92,9 @@ def analyze_standing_wave(run_dir) -> dict:
     elif t[-1] < MIN_PERIODS * 2 * math.pi / sigma_th:
         out["measured"] = {"note": f"fewer than {MIN_PERIODS} periods"}
     else:
-        cos_kx, g = best
+        g = best[1]
         fit = fit_decay(t, eta[:, column[g["name"]]] / math.cos(k * g["x"]))
-        c_g = 0.5 * sigma_th / k * (1 + 2 * k * d / math.sinh(2 * k * d))
+        c_g = group_velocity_of_wavenumber(k, d)
         viscous = 2 * sw["nu"] * k**2
         T = 2 * math.pi / fit["sigma"]
         out["measured"] = {

@@ -203,7 +203,7 @@ class Solver:
                          div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
                          grad_rho=ti.Vector([0.0, 0.0]), towards_surface=ti.Vector([0.0, 0.0]),
                          A=ti.Matrix.zero(float, 2, 2),
-                         a=ti.Vector([0.0, -self.g]) + self._wall_line_force(i), mu=0.0,
+                         a=ti.Vector([0.0, -self.g]), mu=0.0,
                          L=self.ps.L[i] if ti.static(self.kgc) else ti.Matrix.zero(float, 2, 2))
 
     @ti.func
@@ -232,8 +232,9 @@ class Solver:
 
     @ti.func
     def _store_momentum(self, i, acc):
-        self.ps.a[i] = acc.a
-        ti.atomic_max(self.a_max[None], acc.a.norm())  # per-thread reductions (0-D fields)
+        a = acc.a + self._wall_line_force(i)
+        self.ps.a[i] = a
+        ti.atomic_max(self.a_max[None], a.norm())  # per-thread reductions (0-D fields)
         ti.atomic_max(self.mu_max[None], acc.mu)
 
     @ti.kernel
@@ -244,19 +245,12 @@ class Solver:
             n = self.grid.for_neighbours(i, self._continuity_pair, acc)
             self._store_continuity(i, acc, n)
 
-    @ti.func
-    def _moment_pair(self, i, j, r_ij, r2, acc: ti.template()):
-        if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
-            inv_r = ti.rsqrt(r2)
-            _, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
-            acc.A += moment_term(self.ps.V[j], r_ij, gW)
-
     @ti.kernel
     def _find_surface(self):
         """The delta-plus shift's surface flags (shifting.py) of the state as it is."""
         for i in range(self.ps.n_fluid):
             acc = self._sums(i)
-            self.grid.for_neighbours(i, self._moment_pair, acc)
+            self.grid.for_neighbours(i, self._continuity_pair, acc)  # its sums, A among them
             self.ps.on_surface[i] = smallest_eigenvalue(acc.A) < LAMBDA_SURFACE
 
     @ti.func

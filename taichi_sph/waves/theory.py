@@ -177,6 +177,13 @@ def group_velocity(T, d, g=G):
     return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(k * float(d))))
 
 
+def group_velocity_of_wavenumber(k, d, g=G):
+    """Linear group velocity [m/s] of a wave of wavenumber k [rad/m] in depth d [m]: the
+    formula of ``group_velocity`` with sigma = sqrt(g k tanh kd)."""
+    c = standing_wave_frequency(k, d, g) / k
+    return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(k * float(d))))
+
+
 def reflected_return_time(x, x_reflector, T, d, ramp_periods):
     """When waves the paddle sends out, reflected at x_reflector, are back at x [s]: the middle
     of the start-up ramp (waves of half the height) leaves the paddle at ramp_periods T / 2 and
