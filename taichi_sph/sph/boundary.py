@@ -26,8 +26,8 @@ is in equilibrium next to the bed. Walls are segments of any orientation; the pa
 whose segments move with the wavemaker, not a special case of the force loop.
 
 The ghosts of a step are made in one kernel at its start and packed after the boundary
-particles in the order of their fluid particles (a serial prefix sum over the fluid places
-them, so the packing is the same on every run); ``ghost_state`` then gives them the density
+particles in the order of their fluid particles (one serial pass over the fluid packs them,
+so the packing is the same on every run); ``ghost_state`` then gives them the density
 and pressure of their fluid particle, before each pass that needs them.
 """
 
@@ -76,7 +76,6 @@ class Walls:
                                   .astype(np.int32))
         nf = ps.n_fluid
         self.mirror = ti.field(ti.i32, (nf, self.n_groups))  # segment fluid i is mirrored across
-        self.first_ghost = ti.field(ti.i32, nf + 1)         # where fluid i's ghosts start
         self.ghost_of = ti.field(ti.i32, ps.max_ghosts)     # the fluid particle of each ghost
         self.ghost_seg = ti.field(ti.i32, ps.max_ghosts)    # the segment it is mirrored across
         self.u_noslip = ti.field(vec, ps.max_ghosts if no_slip else 1)  # for the viscous term
@@ -105,9 +104,12 @@ class Walls:
     @ti.kernel
     def make_ghosts(self, X: float, U: float, A: float):
         """Move the paddle to X (velocity U, acceleration A), then mirror every fluid particle
-        within 2h of a wall group across that group's nearest segment (paper Fig. 1)."""
+        within 2h of a wall group across that group's nearest segment (paper Fig. 1). Only
+        the search for the nearest segments runs in parallel: the other loops take less on
+        one core than a parallel loop's dispatch (docs/performance.md, "Launches")."""
         ps = self.ps
         self.paddle_x[None] = X
+        ti.loop_config(serialize=True)
         for k in range(ps.n_boundary):  # the paddle's boundary particles follow X0(t)
             i = ps.n_fluid + k
             if ps.kind[i] == Kind.PADDLE:
@@ -117,21 +119,15 @@ class Walls:
             for g in range(self.n_groups):
                 s, d_n, inside = self.nearest(ps.x[i], g)
                 self.mirror[i, g] = s if inside and 0.0 < d_n < 2.0 * self.h else -1
+        slot = 0
         ti.loop_config(serialize=True)
-        for i in range(ps.n_fluid):  # where their ghosts go
-            count = 0
-            for g in range(self.n_groups):
-                if self.mirror[i, g] >= 0:
-                    count += 1
-            self.first_ghost[i + 1] = self.first_ghost[i] + count
-        ps.n_ghost[None] = self.first_ghost[ps.n_fluid]
-        for i in range(ps.n_fluid):
-            slot = self.first_ghost[i]
+        for i in range(ps.n_fluid):  # their ghosts, packed in the order of the fluid
             for g in range(self.n_groups):
                 s = self.mirror[i, g]
                 if s >= 0:
                     self._mirror(i, slot, s, U)
                     slot += 1
+        ps.n_ghost[None] = slot
         self.ghost_state(A)
 
     @ti.func
@@ -183,6 +179,7 @@ class Walls:
         """Density and pressure of the live ghosts from their fluid particle (the paddle's
         acceleration A enters the hydrostatic difference)."""
         ps = self.ps
+        ti.loop_config(serialize=True)  # a few thousand ghosts: less than a dispatch
         for slot in range(ps.n_ghost[None]):
             k, i, s = ps.n_real + slot, self.ghost_of[slot], self.ghost_seg[slot]
             p = ps.p[i]

@@ -56,40 +56,42 @@ class NeighbourGrid:
 
     @ti.kernel
     def build(self):
-        """Sort the active particles into the cells of the box around the fluid."""
+        """Sort the active particles into the cells of the box around the fluid. The loops
+        are serial: a parallel loop costs 0.1-0.2 ms to dispatch on the CPU backend, more than
+        all of these take on one core (docs/performance.md, "Launches")."""
         ps, big = self.ps, 1e30
         self.lo[None] = ti.Vector([big, big])
         self.hi[None] = ti.Vector([-big, -big])
-        for i in range(ps.n_fluid):  # the fluid's extent (per-thread reductions)
-            ti.atomic_min(self.lo[None], ps.x[i])
-            ti.atomic_max(self.hi[None], ps.x[i])
+        ti.loop_config(serialize=True)
+        for i in range(ps.n_fluid):  # the fluid's extent
+            self.lo[None] = ti.min(self.lo[None], ps.x[i])
+            self.hi[None] = ti.max(self.hi[None], ps.x[i])
         self.lo[None] -= CELLS_PER_SUPPORT * ti.Vector([self.cell_size, self.cell_size])
         nxy = self.cell_coords(self.hi[None]) + CELLS_PER_SUPPORT + 1
         self.nx[None] = nxy[0]
         self.n_cells[None] = ti.min(nxy[0] * nxy[1], self.max_cells)
         n, n_cells, nx = ps.n_active(), self.n_cells[None], self.nx[None]
+        ti.loop_config(serialize=True)
         for c in range(n_cells + 2):
             self.start[c] = 0
-        for i in range(n):  # cell of each particle
+        ti.loop_config(serialize=True)
+        for i in range(n):  # cell of each particle, particles per cell
             c = self.cell_coords(ps.x[i])
             cell = n_cells
             if 0 <= c[0] < nx and c[1] >= 0 and self.cell_index(c[0], c[1]) < n_cells:
                 cell = self.cell_index(c[0], c[1])
             self.cell[i] = cell
-        ti.loop_config(serialize=True)
-        for i in range(n):  # particles per cell
-            self.start[self.cell[i] + 1] += 1
+            self.start[cell + 1] += 1
         ti.loop_config(serialize=True)
         for c in range(n_cells + 1):  # prefix sum
             self.start[c + 1] += self.start[c]
             self.cursor[c] = self.start[c]
         ti.loop_config(serialize=True)
-        for i in range(n):  # stable scatter
-            cell = self.cell[i]
-            self.order[self.cursor[cell]] = i
-            self.cursor[cell] += 1
-        for k in range(n):  # positions in cell order, for searches that stream through them
-            self.x_sorted[k] = ps.x[self.order[k]]
+        for i in range(n):  # stable scatter, positions too (for searches that stream them)
+            k = self.cursor[self.cell[i]]
+            self.order[k] = i
+            self.x_sorted[k] = ps.x[i]
+            self.cursor[self.cell[i]] += 1
 
     @ti.kernel
     def fluid_order(self):

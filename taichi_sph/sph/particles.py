@@ -90,20 +90,28 @@ class Particles:
     @ti.kernel
     def permute(self):
         """Put the fluid particles in the order ``perm`` (perm[k] = the particle that goes to
-        place k): every per-particle field that outlives a step moves with them."""
+        place k): every per-particle field that outlives a step moves with them. Serial loops:
+        each copy takes less on one core than a parallel loop's dispatch (docs/performance.md,
+        "Launches")."""
         for f in ti.static((self.x, self.u, self.a, self.u_xsph)):
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 self._vec[k] = f[self.perm[k]]
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 f[k] = self._vec[k]
         for f in ti.static((self.rho, self.p, self.P, self.V, self.m, self.drho)):
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 self._real[k] = f[self.perm[k]]
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 f[k] = self._real[k]
         for f in ti.static((self.id, self.on_surface)):
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 self._int[k] = f[self.perm[k]]
+            ti.loop_config(serialize=True)
             for k in range(self.n_fluid):
                 f[k] = self._int[k]
 
