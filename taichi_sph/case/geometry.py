@@ -12,8 +12,10 @@ Three builders, picked by ``case.geometry``::
 
 Each wall is a polyline with the fluid on the left of its direction of travel; it carries
 boundary particles every ``spacing_over_dx * dx`` (these exert the Lennard-Jones force) and
-is one mirror group for the ghost particles. Fluid particles sit on a square lattice of
-spacing dx, at least dx/2 from every wall.
+is one mirror group for the ghost particles. Fluid particles sit on a lattice of spacing dx,
+at least half a spacing from every wall. In a tank or flume the rows are ``row_spacing`` apart,
+dx stretched or squeezed (by at most dx / 2 over the depth) so that whole rows fill the
+still-water depth d: with rows dx apart, d = 0.4 m at dx = 0.011 m would hold 0.396 m of water.
 """
 
 from __future__ import annotations
@@ -57,6 +59,7 @@ class Setup:
     boundary_pos: np.ndarray = field(init=False)
     boundary_kind: np.ndarray = field(init=False)
     spacing_over_dx: float = 0.5
+    particle_area: float = 0.0  # dx times the rows' spacing: a fluid particle's volume / span
 
     def __post_init__(self):
         pos, kind = [], []
@@ -109,20 +112,28 @@ def distance_to_polyline(pos: np.ndarray, points: np.ndarray) -> tuple[np.ndarra
     return best, signed
 
 
-def lattice(x0, x1, y0, y1, dx) -> np.ndarray:
-    """Square lattice of spacing dx filling [x0, x1] x [y0, y1], cell-centred."""
+def row_spacing(d: float, dx: float) -> float:
+    """The spacing of the rows that fills depth d with whole rows closest to dx apart."""
+    rows = max(round(d / dx), 1)
+    return dx if abs(rows * dx - d) < 1e-9 * d else d / rows
+
+
+def lattice(x0, x1, y0, y1, dx, dy=None) -> np.ndarray:
+    """Lattice of columns dx and rows dy (default dx) apart filling [x0, x1] x [y0, y1],
+    cell-centred."""
+    dy = dx if dy is None else dy
     xs = np.arange(x0 + dx / 2, x1 - 1e-9 * dx, dx)
-    ys = np.arange(y0 + dx / 2, y1 - 1e-9 * dx, dx)
+    ys = np.arange(y0 + dy / 2, y1 - 1e-9 * dy, dy)
     X, Y = np.meshgrid(xs, ys)
     return np.column_stack([X.ravel(), Y.ravel()])
 
 
-def keep_inside(pos: np.ndarray, walls: list[Wall], dx: float) -> np.ndarray:
-    """Lattice points on the fluid side of every wall and at least dx/2 from it."""
+def keep_inside(pos: np.ndarray, walls: list[Wall], spacing: float) -> np.ndarray:
+    """Lattice points on the fluid side of every wall and at least spacing/2 from it."""
     keep = np.ones(len(pos), bool)
     for wall in walls:
         dist, signed = distance_to_polyline(pos, wall.points)
-        keep &= (dist >= 0.5 * dx - 1e-9 * dx) & (signed > 0)
+        keep &= (dist >= 0.5 * spacing - 1e-9 * spacing) & (signed > 0)
     return pos[keep]
 
 
@@ -150,6 +161,7 @@ def build(cfg: dict) -> Setup:
     kind = cfg["case"]["geometry"]
     height, d = geo["height"], geo["water_depth"]
     velocity = standing = None
+    dy = dx if kind == "dambreak" else row_spacing(d, dx)
     # An end wall stands dx/2 beyond the last lattice column, as the bed below the first row:
     # the length is rounded down to whole dx (by less than dx), else a gap of up to 1.5 dx
     # between the water and the wall's ghosts would make the water slump into it at the start.
@@ -161,7 +173,7 @@ def build(cfg: dict) -> Setup:
         u_ref = np.sqrt(2 * G * depth)
     elif kind == "tank":
         walls = _box_walls(length, height)
-        fluid = lattice(0.0, length, 0.0, d, dx)
+        fluid = lattice(0.0, length, 0.0, d, dx, dy)
         surface, swl, depth, u_ref = d, d, d, np.sqrt(G * d)
         sw = cfg["standing_wave"]
         if sw["amplitude"] > 0:
@@ -181,11 +193,11 @@ def build(cfg: dict) -> Setup:
         else:
             walls.append(Wall("bed", np.array([[-back, 0.0], [length, 0.0]])))
             walls.append(Wall("right wall", np.array([[length, 0.0], [length, height]])))
-        fluid = keep_inside(lattice(0.0, length, 0.0, d, dx), walls, dx)
+        fluid = keep_inside(lattice(0.0, length, 0.0, d, dx, dy), walls, min(dx, dy))
         surface, swl, depth, u_ref = d, d, d, np.sqrt(G * d)
     if num["u_ref"] > 0:
         u_ref = num["u_ref"]
     return Setup(fluid_pos=fluid, walls=walls, dx=dx, domain=_domain(walls, h, height),
                  surface_level=surface, still_water_level=swl, u_ref=float(u_ref),
                  depth=depth, spacing_over_dx=cfg["boundary"]["spacing_over_dx"],
-                 fluid_vel=velocity, standing_wave=standing)
+                 fluid_vel=velocity, standing_wave=standing, particle_area=dx * dy)

@@ -134,7 +134,7 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
         "particle_steps_per_second": solver.ps.n_fluid * solver.steps
         / max(counters["wall_seconds"], 1e-9),
         "mass_error": math.fsum(m[~lost]) / fluid_mass0 - 1.0,
-        "volume_error": float((m / rho).sum() / (ps.n_fluid * solver.dx**2) - 1.0),
+        "volume_error": float((m / rho).sum() / (ps.n_fluid * solver.setup.particle_area) - 1.0),
         "fluid_particles_lost": int(lost.sum()), "status": status})
     if message:
         summary["message"] = message

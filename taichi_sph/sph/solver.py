@@ -103,7 +103,7 @@ class Solver:
         self.t, self.steps = 0.0, 0
         self.dt = self.cfl * self.h / self.c0
         rho = self.hydrostatic_density(setup.fluid_pos)
-        self.ps.load(setup.fluid_pos, rho, rho * self.dx**2, setup.boundary_pos,
+        self.ps.load(setup.fluid_pos, rho, rho * setup.particle_area, setup.boundary_pos,
                      setup.boundary_kind, setup.fluid_vel)
         self._update_pressure()
         if self.shifting == "delta_plus":  # the surface flags the first step reads
@@ -419,7 +419,8 @@ class Solver:
             field.from_numpy(full)
         ps.id.from_numpy(state["id"])
         m = ps.m.to_numpy()  # the masses follow the particles into their memory order
-        m[:nf] = self.hydrostatic_density(self.setup.fluid_pos)[state["id"]] * self.dx**2
+        m[:nf] = (self.hydrostatic_density(self.setup.fluid_pos)[state["id"]]
+                  * self.setup.particle_area)
         ps.m.from_numpy(m)
         self._update_pressure()
         self.t, self.dt, self.steps = float(state["t"]), float(state["dt"]), int(state["steps"])
