@@ -103,9 +103,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "no_slip": Key(bool, False, "walls no-slip in the viscous term, as the paper (false: "
                        "free-slip, docs/numerics.md)"),
         "lj_from": Key(str, "particles", "where the Lennard-Jones force comes from: the "
-                       "boundary particles (the paper) or the wall line itself, as if "
-                       "smeared along it (no bumps between particles)",
-                       choices=("particles", "wall_line")),
+                       "boundary particles (the paper), or the wall line itself (no bumps "
+                       "between particles) with the pair formula at the normal distance "
+                       "(wall_line) or the particles' force averaged along it (smeared)",
+                       choices=("particles", "wall_line", "smeared")),
         "spacing_over_dx": Key(float, 0.5, "boundary-particle spacing / dx (also r0 / dx)",
                                lo=0.1, hi=1.0),
     },

@@ -9,7 +9,13 @@ j:
 
 or, with ``boundary.lj_from = "wall_line"`` (an option the paper does not have), the same
 formula at the particle's distance from the wall line, along its normal: a wall without the
-bumps that discrete boundary particles make (``line_force``).
+bumps that discrete boundary particles make (``line_force``). That is the largest of the
+bumps, 2-3.5 times their average (docs/numerics.md); ``boundary.lj_from = "smeared"`` takes
+their average instead, the pair force integrated along the line over the particles' spacing
+s, at normal distance d (with xi = d tan(theta) along the line):
+
+    F = (D / s) [(r0/d)^p1 I_p1 - (r0/d)^p2 I_p2],  I_p = integral of cos^p(theta) over
+                                                          |theta| < arccos(d / r0)
 
 Ghosts: the mirror image x_g = x_i - 2 d_n n of fluid particle i across the nearest segment of
 each wall (d_n its distance, n the wall normal), with the fluid particle's mass and density.
@@ -46,6 +52,27 @@ def lennard_jones(r_ij, r, D, r0, p1: ti.template(), p2: ti.template()):
     f = ti.Vector([0.0, 0.0])
     if r < r0:
         f = D * ((r0 / r) ** p1 - (r0 / r) ** p2) / (r * r) * r_ij
+    return f
+
+
+# Gauss-Legendre nodes and weights on [-1, 1]: 8 points give I_p to 1e-7 for p <= 12
+N_GAUSS = 8
+GAUSS_X, GAUSS_W = (tuple(float(v) for v in a) for a in np.polynomial.legendre.leggauss(N_GAUSS))
+
+
+@ti.func
+def smeared_lennard_jones(d, D, r0, s, p1: ti.template(), p2: ti.template()):
+    """The normal Lennard-Jones acceleration at distance d from a wall line whose boundary
+    particles, s apart, are smeared along it (module docstring), for 0 < d; 0 beyond r0."""
+    f = 0.0
+    if d < r0:
+        theta_a = ti.acos(d / r0)
+        I_p1, I_p2 = 0.0, 0.0
+        for q in ti.static(range(N_GAUSS)):  # I_p = theta_a sum_q w_q cos^p(theta_q)
+            c = ti.cos(0.5 * theta_a * (GAUSS_X[q] + 1.0))
+            I_p1 += GAUSS_W[q] * c**p1
+            I_p2 += GAUSS_W[q] * c**p2
+        f = D / s * theta_a * ((r0 / d) ** p1 * I_p1 - (r0 / d) ** p2 * I_p2)
     return f
 
 
@@ -149,18 +176,23 @@ class Walls:
         self.ghost_seg[slot] = s
 
     @ti.func
-    def line_force(self, i, D, r0, p1: ti.template(), p2: ti.template()):
+    def line_force(self, i, D, r0, s, smeared: ti.template(), p1: ti.template(),
+                   p2: ti.template()):
         """The Lennard-Jones force on fluid particle i from the lines of the walls that
-        mirror it this step, each as if its boundary particles were smeared along it: the
-        pair formula at the particle's normal distance d_n, along the wall's normal, so that
-        a particle sliding along a wall feels no bumps (``boundary.lj_from = "wall_line"``)."""
+        mirror it this step, along each wall's normal, from the particle's normal distance
+        d_n: the pair formula at d_n (``boundary.lj_from = "wall_line"``), or the boundary
+        particles' force (spacing s) averaged along the line (``"smeared"``), so that a
+        particle sliding along a wall feels no bumps."""
         f = ti.Vector([0.0, 0.0])
         for g in range(self.n_groups):
-            s = self.mirror[i, g]
-            if s >= 0:
-                a, _, n = self.segment(s)
+            w = self.mirror[i, g]
+            if w >= 0:
+                a, _, n = self.segment(w)
                 d_n = (self.ps.x[i] - a).dot(n)
-                f += lennard_jones(d_n * n, d_n, D, r0, p1, p2)
+                if ti.static(smeared):
+                    f += smeared_lennard_jones(d_n, D, r0, s, p1, p2) * n
+                else:
+                    f += lennard_jones(d_n * n, d_n, D, r0, p1, p2)
         return f
 
     @ti.func

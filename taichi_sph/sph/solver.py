@@ -82,7 +82,8 @@ class Solver:
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
-        self.lj_line = bnd["lj_from"] == "wall_line"
+        self.lj_line = bnd["lj_from"] in ("wall_line", "smeared")
+        self.lj_smeared = bnd["lj_from"] == "smeared"
         ab = cfg.get("absorber", {})
         self.absorb = ab.get("start", 0.0) > 0.0 and motion is not None
         self.absorber_start = ab.get("start", 0.0)
@@ -208,11 +209,13 @@ class Solver:
 
     @ti.func
     def _wall_line_force(self, i):
-        """Lennard-Jones from the wall lines (boundary.lj_from = "wall_line"), else 0: the
-        particles' form is summed pair by pair in the momentum pass."""
+        """Lennard-Jones from the wall lines (boundary.lj_from = "wall_line" or "smeared"),
+        else 0: the particles' form is summed pair by pair in the momentum pass. The boundary
+        particles' spacing, which the smeared force divides by, is r0 (spacing_over_dx)."""
         f = ti.Vector([0.0, 0.0])
         if ti.static(self.lj_line):
-            f = self.walls.line_force(i, self.lj_D, self.lj_r0, self.lj_p1, self.lj_p2)
+            f = self.walls.line_force(i, self.lj_D, self.lj_r0, self.lj_r0, self.lj_smeared,
+                                      self.lj_p1, self.lj_p2)
         return f
 
     @ti.func
