@@ -35,3 +35,14 @@ def test_whole_rows_keep_the_square_lattice():
         cfg = load_case(case)
         setup = geometry.build(cfg)
         assert setup.particle_area == cfg["numerics"]["dx"] ** 2, case
+
+
+def test_preflight_names_the_row_spacing(capsys):
+    """`taichi-sph info` says when the rows are not dx apart (0.4 m / 36 rows at dx = 0.011 m),
+    and says nothing of rows when they are."""
+    from taichi_sph.run.preflight import print_preflight
+
+    print_preflight(load_case("stokes", ["numerics.dx=0.011"]), measure=False)
+    assert "rows 0.011111 m apart to fill the depth" in capsys.readouterr().out
+    print_preflight(load_case("stokes"), measure=False)
+    assert "rows" not in capsys.readouterr().out

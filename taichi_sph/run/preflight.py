@@ -20,7 +20,8 @@ def preflight(cfg: dict, measure: bool = True) -> dict:
     t_end = cfg["case"]["t_end"]
     info = {"case": cfg["case"]["name"], "n_fluid": len(setup.fluid_pos),
             "n_boundary": len(setup.boundary_pos), "dx": setup.dx, "h": h, "c0": c0, "dt": dt,
-            "steps": int(t_end / dt) + 1, "t_end": t_end}
+            "steps": int(t_end / dt) + 1, "t_end": t_end,
+            "row_spacing": setup.particle_area / setup.dx}
     if motion is not None:
         w, d = cfg["wave"], cfg["geometry"]["water_depth"]
         H, T = wave_height(cfg), w["T"]
@@ -54,6 +55,8 @@ def print_preflight(cfg: dict, arch: str = "cpu", measure: bool = True) -> dict:
     info = preflight(cfg, measure)
     lines = [f"case {info['case']} on {arch}: {info['n_fluid']} fluid + {info['n_boundary']} "
              f"boundary particles, dx = {info['dx']:g} m, h = {info['h']:.4g} m"]
+    if info["row_spacing"] != info["dx"]:
+        lines[0] += f", rows {info['row_spacing']:.5g} m apart to fill the depth"
     if "H" in info:
         lines.append(f"  wave: H = {info['H']:.4g} m, T = {info['T']:g} s, d = {info['d']:g} m; "
                      f"k = {info['k']:.4f} 1/m, L = {info['L']:.4f} m, kd = {info['kd']:.3f}, "
