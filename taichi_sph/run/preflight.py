@@ -55,7 +55,7 @@ def print_preflight(cfg: dict, arch: str = "cpu", measure: bool = True) -> dict:
     info = preflight(cfg, measure)
     lines = [f"case {info['case']} on {arch}: {info['n_fluid']} fluid + {info['n_boundary']} "
              f"boundary particles, dx = {info['dx']:g} m, h = {info['h']:.4g} m"]
-    if info["row_spacing"] != info["dx"]:
+    if abs(info["row_spacing"] - info["dx"]) > 1e-9 * info["dx"]:
         lines[0] += f", rows {info['row_spacing']:.5g} m apart to fill the depth"
     if "H" in info:
         lines.append(f"  wave: H = {info['H']:.4g} m, T = {info['T']:g} s, d = {info['d']:g} m; "
