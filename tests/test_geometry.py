@@ -19,7 +19,7 @@ def test_rows_fill_the_still_water_depth(dx):
     setup = geometry.build(cfg)
     d = cfg["geometry"]["water_depth"]
     y = np.unique(np.round(setup.fluid_pos[:, 1], 12))
-    dy = setup.particle_area / dx
+    dy = setup.row_spacing
     rows = len(y)
     assert rows == round(d / dx)
     assert abs(dy - dx) <= dx / 2 / rows + 1e-12

@@ -54,12 +54,17 @@ class Setup:
     still_water_level: float | None
     u_ref: float
     depth: float
+    row_spacing: float  # the lattice's rows: dx, or what fills the depth (``row_spacing``)
     fluid_vel: np.ndarray | None = None  # initial velocity (None: at rest)
     standing_wave: dict | None = None  # a, k, sigma of a tank's initial standing wave
     boundary_pos: np.ndarray = field(init=False)
     boundary_kind: np.ndarray = field(init=False)
     spacing_over_dx: float = 0.5
-    particle_area: float = 0.0  # dx times the rows' spacing: a fluid particle's volume / span
+
+    @property
+    def particle_area(self) -> float:
+        """A fluid particle's volume per metre of span: dx times the rows' spacing."""
+        return self.dx * self.row_spacing
 
     def __post_init__(self):
         pos, kind = [], []
@@ -200,4 +205,4 @@ def build(cfg: dict) -> Setup:
     return Setup(fluid_pos=fluid, walls=walls, dx=dx, domain=_domain(walls, h, height),
                  surface_level=surface, still_water_level=swl, u_ref=float(u_ref),
                  depth=depth, spacing_over_dx=cfg["boundary"]["spacing_over_dx"],
-                 fluid_vel=velocity, standing_wave=standing, particle_area=dx * dy)
+                 row_spacing=dy, fluid_vel=velocity, standing_wave=standing)

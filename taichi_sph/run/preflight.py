@@ -21,7 +21,7 @@ def preflight(cfg: dict, measure: bool = True) -> dict:
     info = {"case": cfg["case"]["name"], "n_fluid": len(setup.fluid_pos),
             "n_boundary": len(setup.boundary_pos), "dx": setup.dx, "h": h, "c0": c0, "dt": dt,
             "steps": int(t_end / dt) + 1, "t_end": t_end,
-            "row_spacing": setup.particle_area / setup.dx}
+            "row_spacing": setup.row_spacing}
     if motion is not None:
         w, d = cfg["wave"], cfg["geometry"]["water_depth"]
         H, T = wave_height(cfg), w["T"]
@@ -55,7 +55,7 @@ def print_preflight(cfg: dict, arch: str = "cpu", measure: bool = True) -> dict:
     info = preflight(cfg, measure)
     lines = [f"case {info['case']} on {arch}: {info['n_fluid']} fluid + {info['n_boundary']} "
              f"boundary particles, dx = {info['dx']:g} m, h = {info['h']:.4g} m"]
-    if abs(info["row_spacing"] - info["dx"]) > 1e-9 * info["dx"]:
+    if info["row_spacing"] != info["dx"]:  # exactly dx where d is whole dx
         lines[0] += f", rows {info['row_spacing']:.5g} m apart to fill the depth"
     if "H" in info:
         lines.append(f"  wave: H = {info['H']:.4g} m, T = {info['T']:g} s, d = {info['d']:g} m; "

@@ -90,30 +90,24 @@ class Particles:
     @ti.kernel
     def permute(self):
         """Put the fluid particles in the order ``perm`` (perm[k] = the particle that goes to
-        place k): every per-particle field that outlives a step moves with them. Serial loops:
-        each copy takes less on one core than a parallel loop's dispatch (docs/performance.md,
-        "Launches")."""
+        place k): every per-particle field that outlives a step moves with them."""
         for f in ti.static((self.x, self.u, self.a, self.u_xsph)):
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                self._vec[k] = f[self.perm[k]]
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                f[k] = self._vec[k]
+            self._permute(f, self._vec)
         for f in ti.static((self.rho, self.p, self.P, self.V, self.m, self.drho)):
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                self._real[k] = f[self.perm[k]]
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                f[k] = self._real[k]
+            self._permute(f, self._real)
         for f in ti.static((self.id, self.on_surface)):
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                self._int[k] = f[self.perm[k]]
-            ti.loop_config(serialize=True)
-            for k in range(self.n_fluid):
-                f[k] = self._int[k]
+            self._permute(f, self._int)
+
+    @ti.func
+    def _permute(self, f: ti.template(), scratch: ti.template()):
+        """f <- f[perm] through scratch, in serial loops: each copy takes less on one core
+        than a parallel loop's dispatch (docs/performance.md, "Launches")."""
+        ti.loop_config(serialize=True)
+        for k in range(self.n_fluid):
+            scratch[k] = f[self.perm[k]]
+        ti.loop_config(serialize=True)
+        for k in range(self.n_fluid):
+            f[k] = scratch[k]
 
     def fluid_arrays(self, **fields) -> dict:
         """Fluid fields as numpy arrays in the order of ``id`` (the run's original order)."""

@@ -173,15 +173,18 @@ def group_velocity(T, d, g=G):
     c/2 in deep water and to c = sqrt(g d) in shallow water.
     """
     k = wavenumber(T, d, g)
-    c = (2.0 * math.pi / float(T)) / k
-    return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(k * float(d))))
+    return _group_velocity((2.0 * math.pi / float(T)) / k, k * float(d))
 
 
 def group_velocity_of_wavenumber(k, d, g=G):
     """Linear group velocity [m/s] of a wave of wavenumber k [rad/m] in depth d [m]: the
     formula of ``group_velocity`` with sigma = sqrt(g k tanh kd)."""
-    c = standing_wave_frequency(k, d, g) / k
-    return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(k * float(d))))
+    return _group_velocity(standing_wave_frequency(k, d, g) / k, k * float(d))
+
+
+def _group_velocity(c, kd):
+    """cg = (c/2) (1 + 2kd / sinh 2kd) from the phase speed c and kd."""
+    return 0.5 * c * (1.0 + float(_two_x_over_sinh_two_x(kd)))
 
 
 def reflected_return_time(x, x_reflector, T, d, ramp_periods):
