@@ -127,75 +127,99 @@ class Solver:
     # --- per-pair physics, called for every neighbour j of fluid particle i ---------------
 
     @ti.func
-    def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
+    def _pair(self, i, j, r_ij, r2):
+        """What the terms of a fluid or ghost neighbour share: W, grad W and u_ij."""
+        inv_r = ti.rsqrt(r2)
+        w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
+        return w, gW, self.ps.u[i] - self.ps.u[j]
+
+    @ti.func
+    def _continuity_terms(self, i, j, r_ij, r2, w, gW, u_ij, acc: ti.template()):
         ps = self.ps
-        if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
-            inv_r = ti.rsqrt(r2)
-            w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
-            u_ij = ps.u[i] - ps.u[j]
-            acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
-            if ti.static(self.diffusion):
-                acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.V[j], r_ij, gW,
-                                              1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
-                                              self.delta, self.h, self.c0, self.rho0, self.g)
-            acc.xsph += xsph(u_ij, ps.m[j], 2.0 / (ps.rho[i] + ps.rho[j]), w)
-            if ti.static(self.shifting == "fickian"):
-                acc.grad_C += ps.V[j] * gW
-                acc.div_r -= ps.V[j] * r_ij.dot(gW)
-            if ti.static(self.shifting == "delta_plus"):
-                acc.grad_C += plus_term(ps.V[j], w, self.W_dx, gW)
-                if ps.kind[j] == Kind.FLUID:  # noqa: SIM102 (Taichi's `and` reads both sides)
-                    if ps.on_surface[j]:  # a surface particle of the last step
-                        acc.towards_surface -= w * r_ij
-            if ti.static(self.shifting_correct):
-                g_u, g_rho = gradient_terms(ps.V[j], -u_ij, ps.rho[j] - ps.rho[i], gW)
-                acc.grad_u += g_u
-                acc.grad_rho += g_rho
-            if ti.static(self.moments):
-                acc.A += moment_term(ps.V[j], r_ij, gW)  # gradient_correction.py
+        acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
+        if ti.static(self.diffusion):
+            acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.V[j], r_ij, gW,
+                                          1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
+                                          self.delta, self.h, self.c0, self.rho0, self.g)
+        acc.xsph += xsph(u_ij, ps.m[j], 2.0 / (ps.rho[i] + ps.rho[j]), w)
+        if ti.static(self.shifting == "fickian"):
+            acc.grad_C += ps.V[j] * gW
+            acc.div_r -= ps.V[j] * r_ij.dot(gW)
+        if ti.static(self.shifting == "delta_plus"):
+            acc.grad_C += plus_term(ps.V[j], w, self.W_dx, gW)
+            if ps.kind[j] == Kind.FLUID:  # noqa: SIM102 (Taichi's `and` reads both sides)
+                if ps.on_surface[j]:  # a surface particle of the last step
+                    acc.towards_surface -= w * r_ij
+        if ti.static(self.shifting_correct):
+            g_u, g_rho = gradient_terms(ps.V[j], -u_ij, ps.rho[j] - ps.rho[i], gW)
+            acc.grad_u += g_u
+            acc.grad_rho += g_rho
+        if ti.static(self.moments):
+            acc.A += moment_term(ps.V[j], r_ij, gW)  # gradient_correction.py
+
+    @ti.func
+    def _momentum_terms(self, i, j, r_ij, r2, w, gW, u_ij, acc: ti.template()):
+        ps = self.ps
+        inv_r2_phi2 = 1.0 / (r2 + PHI2_OVER_H2 * self.h**2)
+        P = 0.0  # the pair terms of eq. 7 (with the correction: the symmetric ones only)
+        if ti.static(not self.kgc):
+            P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
+        if ti.static(self.artificial_pressure):
+            P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
+        v_ij = u_ij
+        if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
+            if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
+                v_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
+        u_dot_r = v_ij.dot(r_ij)
+        inv_rhobar = 2.0 / (ps.rho[i] + ps.rho[j])
+        if ti.static(self.alpha > 0.0):
+            P += artificial_viscosity(u_dot_r, inv_rhobar, inv_r2_phi2, self.alpha, self.h,
+                                      self.c0)  # eq. 9
+        if ti.static(self.nu > 0.0):
+            acc.a += laminar_viscosity(v_ij, r_ij.dot(gW), ps.m[j], inv_rhobar,
+                                       inv_r2_phi2, self.nu)  # docs/references.md 4.12
+        if ti.static(self.kgc):  # gradient_correction.py
+            L_j = acc.L
+            if ps.kind[j] == Kind.FLUID:
+                L_j = ps.L[j]
+            acc.a -= ps.m[j] * corrected_pressure_term(ps.P[i], ps.P[j], P, acc.L, L_j, gW)
+        else:
+            acc.a -= ps.m[j] * P * gW
+        acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
+
+    @ti.func
+    def _wall_particle_force(self, r_ij, r2, acc: ti.template()):
+        """Lennard-Jones from a wall or paddle particle j (boundary.lj_from = "particles")."""
+        if ti.static(not self.lj_line):  # noqa: SIM102 (a compile-time if)
+            if r2 < self.lj_r0**2:
+                acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
+                                       self.lj_p1, self.lj_p2)
+
+    @ti.func
+    def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
+        if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
+            w, gW, u_ij = self._pair(i, j, r_ij, r2)
+            self._continuity_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
 
     @ti.func
     def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
-        ps = self.ps
-        if ps.kind[j] == Kind.FLUID or ps.kind[j] == Kind.GHOST:
-            inv_r = ti.rsqrt(r2)  # the reciprocals the terms share
-            inv_r2_phi2 = 1.0 / (r2 + PHI2_OVER_H2 * self.h**2)
-            w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
-            u_ij = ps.u[i] - ps.u[j]
-            P = 0.0  # the pair terms of eq. 7 (with the correction: the symmetric ones only)
-            if ti.static(not self.kgc):
-                P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
-            if ti.static(self.artificial_pressure):
-                P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
-            if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
-                if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
-                    u_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
-            u_dot_r = u_ij.dot(r_ij)
-            inv_rhobar = 2.0 / (ps.rho[i] + ps.rho[j])
-            if ti.static(self.alpha > 0.0):
-                P += artificial_viscosity(u_dot_r, inv_rhobar, inv_r2_phi2, self.alpha, self.h,
-                                          self.c0)  # eq. 9
-            if ti.static(self.nu > 0.0):
-                acc.a += laminar_viscosity(u_ij, r_ij.dot(gW), ps.m[j], inv_rhobar,
-                                           inv_r2_phi2, self.nu)  # docs/references.md 4.12
-            if ti.static(self.kgc):  # gradient_correction.py
-                L_j = acc.L
-                if ps.kind[j] == Kind.FLUID:
-                    L_j = ps.L[j]
-                acc.a -= ps.m[j] * corrected_pressure_term(ps.P[i], ps.P[j], P, acc.L, L_j, gW)
-            else:
-                acc.a -= ps.m[j] * P * gW
-            acc.mu = ti.max(acc.mu, ti.abs(u_dot_r) * inv_r2_phi2)
-        elif not ti.static(self.lj_line) and r2 < self.lj_r0**2:  # a wall or paddle particle
-            acc.a += lennard_jones(r_ij, ti.sqrt(r2), self.lj_D, self.lj_r0,
-                                   self.lj_p1, self.lj_p2)
-
-    # --- kernels, one per substep ---------------------------------------------------------
+        if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
+            w, gW, u_ij = self._pair(i, j, r_ij, r2)
+            self._momentum_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+        else:
+            self._wall_particle_force(r_ij, r2, acc)
 
     @ti.func
     def _rates_pair(self, i, j, r_ij, r2, acc: ti.template()):
-        self._continuity_pair(i, j, r_ij, r2, acc)
-        self._momentum_pair(i, j, r_ij, r2, acc)
+        """The one-pass integrator's pair: both sets of terms from one kernel evaluation."""
+        if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
+            w, gW, u_ij = self._pair(i, j, r_ij, r2)
+            self._continuity_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+            self._momentum_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+        else:
+            self._wall_particle_force(r_ij, r2, acc)
+
+    # --- kernels, one per substep ---------------------------------------------------------
 
     @ti.func
     def _sums(self, i):
