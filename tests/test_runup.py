@@ -34,17 +34,22 @@ def particles(x_tip):
     return np.concatenate(cols)
 
 
-def make_run(path):
-    """Snapshots every 0.05 s; wave n's tongue rises to A_RUN[n] above still water at
-    t = 6 + n T and falls back, x_tip following bed(x_tip) = SWL + A sin^2 (within a wave)."""
+SETTLE = 1.0  # [s] the still water's edge rises from one spacing below still water to it
+
+
+def make_run(path, t_from=0.0):
+    """Snapshots every 0.05 s from t_from; the still water's edge starts DX below still
+    water (the solver's lattice) and slides up to it by t = SETTLE; wave n's tongue rises to
+    A_RUN[n] above still water at t = 6 + n T and falls back, x_tip following
+    bed(x_tip) = SWL + A sin^2 (within a wave)."""
     rd = RunDir(path)
     rd.create()
     top = [TOE + 0.4 / M, 0.4]
     snaps = []
-    times = np.round(np.arange(0.0, 6.0 + len(A_RUN) * T, 0.05), 10)
+    times = np.round(np.arange(t_from, 6.0 + len(A_RUN) * T, 0.05), 10)
     for i, t in enumerate(times):
         n = int((t - 6.0 + T / 2) // T)
-        rise = 0.0
+        rise = -DX * max(0.0, 1.0 - t / SETTLE)
         if t >= 6.0 - T / 2 and n < len(A_RUN):
             rise = A_RUN[n] * math.cos(math.pi * (t - 6.0 - n * T) / T) ** 2
         pos = particles(TOE + (SWL + rise) / M)
@@ -68,15 +73,30 @@ def runup(tmp_path_factory):
     return path, analyze_runup(path)
 
 
+TIP = 1.5 * DX * M + 1e-9  # probes are dx/2 apart along the beach and the tip particle's
+# own support reaches dx/2 beyond it: a shoreline height is known to dx M + dx/2 M = 1.5 mm
+
+
 def test_shoreline_follows_the_tongue(runup):
-    """The shoreline found is the tongue's tip: its height above still water (after the rest
-    offset) equals the tongue's within dx M + dx/2 M = 1.5 mm: probes are dx/2 apart along
-    the beach and the tip particle's own support reaches dx/2 beyond it."""
+    """The shoreline found is the tongue's tip: its height above the settled still water
+    equals the tongue's within TIP; the rest level is the settled water's (the quiet interval
+    lies after the edge has risen and before the first wave), not the first snapshot's, whose
+    edge lies one spacing lower."""
     _, r = runup
     t, R = np.asarray(r["t"]), np.asarray(r["R_series"])
-    assert R[0] == 0.0 and abs(r["R_rest"]) < 1.5 * DX * M + 1e-9 + DX
+    t0, t1 = r["R_rest_window"]
+    assert SETTLE < t0 < t1 < 6.0 - T / 2
+    assert abs(r["R_rest"]) < TIP and R[0] == pytest.approx(-DX, abs=TIP)
     peaks = [R[np.argmin(abs(t - (6.0 + n * T)))] for n in range(len(A_RUN))]
-    np.testing.assert_allclose(peaks, A_RUN, atol=1.5 * DX * M + 1e-9)
+    np.testing.assert_allclose(peaks, A_RUN, atol=TIP)
+
+
+def test_rest_level_falls_back_to_the_first_snapshot(tmp_path):
+    """A record that starts after the quiet interval (a run resumed at 4 s) has no settled
+    water to measure: the rest level is its first snapshot's, and the summary says so."""
+    make_run(tmp_path, t_from=4.0)
+    r = analyze_runup(tmp_path, write=False)
+    assert r["R_rest_window"] is None and r["R_series"][0] == 0.0
 
 
 def test_runup_per_wave_and_overall(runup):
@@ -85,7 +105,7 @@ def test_runup_per_wave_and_overall(runup):
     _, r = runup
     waves = r["per_wave"]
     assert [round(w["t"], 2) for w in waves] == [6.0 + n * T for n in range(len(A_RUN))]
-    assert r["R"] == pytest.approx(max(A_RUN), abs=1.5 * DX * M + 1e-9)
+    assert r["R"] == pytest.approx(max(A_RUN), abs=TIP)
     assert r["t_R"] == pytest.approx(6.0 + 2 * T)
     xi0 = M / math.sqrt(H0 / deep_water_wavelength(T))
     assert r["R_hunt"] == pytest.approx(xi0 * H0, rel=1e-12)

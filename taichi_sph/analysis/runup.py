@@ -9,9 +9,16 @@ surface). Walking up the beach from the still-water shoreline minus one wave hei
 the swash never uncovers, the shoreline x_s is the end of the run of wet probes, unbroken but
 for dry stretches of at most ``GAP`` dx (a thin tongue of one particle layer has such holes):
 a drop of spray further up is not run-up. The run-up is R = bed(x_s) - still water level -
-R_rest, with R_rest that height in the first snapshot, when the water is at rest: the
-particles of still water end about one spacing below the still-water line (none sits closer
-than dx/2 to the bed or the surface), an offset of the measurement, not of the flow.
+R_rest, with R_rest the height of the still water's shoreline once it has settled: the median
+over the snapshots of the quiet interval before the first waves come, from half their arrival
+time to their arrival (the ramp's front at the linear group velocity, as
+``surf_profiles.developed_start`` carries it). The first snapshot is not the rest state: the
+initial lattice ends about one spacing below the still-water line (no particle sits closer
+than dx/2 to the bed or the surface), and in every beach run the water's edge then slides up
+the slope to within a few millimetres of the still-water line in 1-5 s, long before a wave
+arrives (case 2 at dx = 0.01 m: -1.2 cm at t = 0, -0.2 to +0.2 cm over 3-5 s, with either form
+of the walls' force). A record with fewer than three snapshots in that interval (a run
+resumed later, or too short) falls back to the first snapshot, and ``R_rest_window`` says so.
 
 Per wave: the maxima of R(t) at least 0.6 T apart that stand out by a tenth of the largest
 (scipy.signal.find_peaks); those after the developed train has reached the still-water
@@ -52,6 +59,17 @@ def shoreline_position(pos, dx, h, bx, by, x_from):
     return float(xs[wet[breaks[0]] if len(breaks) else wet[-1]])
 
 
+def rest_level(t, R, t_first):
+    """The settled still water's shoreline height (R above still water, per snapshot time t):
+    its median over t_first / 2 <= t <= t_first, before the first waves arrive at t_first;
+    returns it and that window, or R at the first snapshot and None with fewer than three
+    snapshots there (module docstring)."""
+    quiet = (t >= 0.5 * t_first) & (t <= t_first)
+    if np.count_nonzero(quiet) >= 3:
+        return float(np.median(R[quiet])), [0.5 * t_first, t_first]
+    return (float(R[0]) if len(R) else 0.0), None
+
+
 def analyze_runup(run_dir, write: bool = True) -> dict:
     """The shoreline x_s(t) and run-up R(t) of every snapshot, R per wave and overall, beside
     Hunt's R = xi0 H0; writes summary["runup"] and returns it."""
@@ -70,17 +88,18 @@ def analyze_runup(run_dir, write: bool = True) -> dict:
     xs = np.array([shoreline_position(fluid_positions(load_snapshot(e["path"])), dx, h, bx,
                                       by, x_from) for e in entries])
     R = np.interp(xs, bx, by) - swl
-    R_rest = float(R[0]) if len(R) else 0.0
+    path = np.linspace(bx[0], x_shore, 200)  # the way from the paddle to the shoreline
+    t_dev = float(developed_start(path, swl - np.interp(path, bx, by), wave, floor=H0)[-1])
+    t_first = t_dev - (float(wave.get("ramp_periods") or 0.0) + 1.0) * T  # the ramp's front
+    R_rest, rest_window = rest_level(t, R, t_first)
     R = R - R_rest
     xi0 = iribarren(float(beach["slope"]), H0, deep_water_wavelength(T))
     out = {"method": f"phi >= {WET_ON_BED} at {PROBE_HEIGHT:g} dx above the beach",
-           "t": t, "x_shoreline": xs, "R_series": R, "R_rest": R_rest, "R_hunt": xi0 * H0,
-           "xi0": xi0, "H0": H0}
+           "t": t, "x_shoreline": xs, "R_series": R, "R_rest": R_rest,
+           "R_rest_window": rest_window, "R_hunt": xi0 * H0, "xi0": xi0, "H0": H0}
     if len(t) >= 3:
         spacing = max(1, int(math.ceil(0.6 * T / max(np.median(np.diff(t)), 1e-9))))
         peaks, _ = find_peaks(R, distance=spacing, prominence=0.1 * max(R.max(), dx))
-        path = np.linspace(bx[0], x_shore, 200)  # the way from the paddle to the shoreline
-        t_dev = float(developed_start(path, swl - np.interp(path, bx, by), wave, floor=H0)[-1])
         out["per_wave"] = [{"t": float(t[i]), "R": float(R[i]), "x": float(xs[i]),
                             "developed": bool(t[i] >= t_dev)} for i in peaks]
         best = [w for w in out["per_wave"] if w["developed"]] or out["per_wave"]

@@ -22,6 +22,8 @@ def plot_runup(run_dir) -> Path | None:
     t, R = np.asarray(r["t"], float), np.asarray(r["R_series"], float)
     fig = Figure(figsize=(9, 3.6), layout="constrained")
     ax = fig.subplots()
+    if r.get("R_rest_window"):
+        ax.axvspan(*r["R_rest_window"], color="0.92", label="still water's shoreline measured")
     ax.plot(t, 100 * R, color="tab:blue", lw=1.2, label="shoreline height above SWL")
     waves = r.get("per_wave") or []
     for dev, style in ((True, dict(color="tab:red", label="run-up of a developed wave")),
