@@ -34,7 +34,6 @@ def run_small(taichi_cpu, tmp_path_factory):
 
 @pytest.fixture(params=("symplectic_euler", "leapfrog"))
 def integrator(request):
-    """Run a test with each time integrator: the case overrides that pick it (none for the
-    default, so that a cached default run is shared with the tests that do not ask)."""
-    name = request.param
-    return () if name == "symplectic_euler" else (f'numerics.integrator="{name}"',)
+    """Run a test with each time integrator: the case override that picks it, named even for
+    a case's default (the wave cases run leapfrog, the others symplectic Euler)."""
+    return (f'numerics.integrator="{request.param}"',)

@@ -10,6 +10,7 @@ from taichi_sph.rundir import load_snapshot
 
 G = 9.81
 CASE = ("dambreak", "numerics.dx=0.01", "case.t_end=0.4", "case.snapshot_every=0.05")
+SYMPLECTIC = 'numerics.integrator="symplectic_euler"'  # the case's own, named as the fixture does
 MARTIN_MOYCE = Path(__file__).parent / "data" / "martin_moyce_1952.csv"
 # Martin & Moyce shifted each run's clock so that its front passes Z = 1.44 at T = 1.19
 # (Table 2: "T normalized at this value of Z"); the comparison does the same to ours.
@@ -45,7 +46,7 @@ def test_front_speed_is_physical(run_small):
     of Ritter's ideal dam-break front speed 2 sqrt(g H) (H the column height): Ritter's is the
     frictionless shallow-water upper bound; Martin & Moyce's (1952) measured fronts for this
     2:1 column run at about 0.65-0.7 of it."""
-    out, summary, cfg = run_small(*CASE)
+    out, summary, cfg = run_small(*CASE, SYMPLECTIC)  # the run the integrator tests share
     t, front = _fronts(out, summary)
     a, H = cfg["geometry"]["column_width"], cfg["geometry"]["column_height"]
     sel = (front > 2 * a) & (front < 4 * a)

@@ -11,6 +11,7 @@ from taichi_sph.rundir import load_snapshot
 
 LINE = 'boundary.lj_from="wall_line"'
 SMEARED = 'boundary.lj_from="smeared"'
+PARTICLES = 'boundary.lj_from="particles"'
 
 
 def test_smeared_force_is_the_mean_of_the_bumps(taichi_cpu):
@@ -77,7 +78,7 @@ def test_standing_wave_loses_less_against_smooth_walls(run_small):
     at no less than viscosity's 2 nu k^2 less 20 %."""
     m_line = run_small("standing_wave", "numerics.dx=0.02", "case.t_end=2.4",
                        LINE)[1]["standing_wave"]["measured"]
-    m_particles = run_small("standing_wave", "numerics.dx=0.02",
-                            "case.t_end=2.4")[1]["standing_wave"]["measured"]
+    m_particles = run_small("standing_wave", "numerics.dx=0.02", "case.t_end=2.4",
+                            PARTICLES)[1]["standing_wave"]["measured"]
     assert m_line["gamma"] < 2 / 3 * m_particles["gamma"]
     assert m_line["gamma"] > 0.8 * m_line["gamma_viscous"]
