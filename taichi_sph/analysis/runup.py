@@ -16,7 +16,7 @@ time to their arrival (the ramp's front at the linear group velocity, as
 initial lattice ends about one spacing below the still-water line (no particle sits closer
 than dx/2 to the bed or the surface), and in every beach run the water's edge then slides up
 the slope to within a few millimetres of the still-water line in 1-5 s, long before a wave
-arrives (case 2 at dx = 0.01 m: -1.2 cm at t = 0, -0.2 to +0.2 cm over 3-5 s, with either form
+arrives (case 2 at dx = 0.01 m: -1.2 cm at t = 0, -0.4 to +0.2 cm over 3-5 s, with either form
 of the walls' force). A record with fewer than three snapshots in that interval (a run
 resumed later, or too short) falls back to the first snapshot, and ``R_rest_window`` says so.
 
