@@ -128,20 +128,24 @@ class Solver:
 
     @ti.func
     def _pair(self, i, j, r_ij, r2):
-        """What the terms of a fluid or ghost neighbour share: W, grad W and u_ij."""
+        """What the terms of a fluid or ghost neighbour share: W, grad W, u_ij, 1 / (r^2 +
+        phi^2) and 1 / rho_bar (terms that do not use one leave it to the compiler)."""
         inv_r = ti.rsqrt(r2)
         w, gW = self.W_and_grad_W(r_ij, r2 * inv_r, inv_r, self.h)
-        return w, gW, self.ps.u[i] - self.ps.u[j]
+        return ti.Struct(w=w, gW=gW, u_ij=self.ps.u[i] - self.ps.u[j],
+                         inv_r2_phi2=1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
+                         inv_rhobar=2.0 / (self.ps.rho[i] + self.ps.rho[j]))
 
     @ti.func
-    def _continuity_terms(self, i, j, r_ij, r2, w, gW, u_ij, acc: ti.template()):
+    def _continuity_terms(self, i, j, r_ij, pair: ti.template(), acc: ti.template()):
         ps = self.ps
+        w, gW, u_ij = pair.w, pair.gW, pair.u_ij
         acc.drho += ps.m[j] * u_ij.dot(gW)  # eq. 6
         if ti.static(self.diffusion):
             acc.drho += density_diffusion(ps.rho[i], ps.rho[j], ps.V[j], r_ij, gW,
-                                          1.0 / (r2 + PHI2_OVER_H2 * self.h**2),
-                                          self.delta, self.h, self.c0, self.rho0, self.g)
-        acc.xsph += xsph(u_ij, ps.m[j], 2.0 / (ps.rho[i] + ps.rho[j]), w)
+                                          pair.inv_r2_phi2, self.delta, self.h, self.c0,
+                                          self.rho0, self.g)
+        acc.xsph += xsph(u_ij, ps.m[j], pair.inv_rhobar, w)
         if ti.static(self.shifting == "fickian"):
             acc.grad_C += ps.V[j] * gW
             acc.div_r -= ps.V[j] * r_ij.dot(gW)
@@ -158,20 +162,19 @@ class Solver:
             acc.A += moment_term(ps.V[j], r_ij, gW)  # gradient_correction.py
 
     @ti.func
-    def _momentum_terms(self, i, j, r_ij, r2, w, gW, u_ij, acc: ti.template()):
+    def _momentum_terms(self, i, j, r_ij, pair: ti.template(), acc: ti.template()):
         ps = self.ps
-        inv_r2_phi2 = 1.0 / (r2 + PHI2_OVER_H2 * self.h**2)
+        w, gW, inv_r2_phi2, inv_rhobar = pair.w, pair.gW, pair.inv_r2_phi2, pair.inv_rhobar
         P = 0.0  # the pair terms of eq. 7 (with the correction: the symmetric ones only)
         if ti.static(not self.kgc):
             P = ps.P[i] + ps.P[j]  # eq. 7: p_i / rho_i^2 + p_j / rho_j^2
         if ti.static(self.artificial_pressure):
             P += artificial_pressure(ps.P[i], ps.P[j], w, self.W_dx)
-        v_ij = u_ij
+        v_ij = pair.u_ij
         if ti.static(self.walls.no_slip):  # noqa: SIM102 (a compile-time if)
             if ps.kind[j] == Kind.GHOST:  # the paper's no-slip wall (boundary.py)
                 v_ij = ps.u[i] - self.walls.u_noslip[j - ps.n_real]
         u_dot_r = v_ij.dot(r_ij)
-        inv_rhobar = 2.0 / (ps.rho[i] + ps.rho[j])
         if ti.static(self.alpha > 0.0):
             P += artificial_viscosity(u_dot_r, inv_rhobar, inv_r2_phi2, self.alpha, self.h,
                                       self.c0)  # eq. 9
@@ -198,14 +201,12 @@ class Solver:
     @ti.func
     def _continuity_pair(self, i, j, r_ij, r2, acc: ti.template()):
         if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
-            w, gW, u_ij = self._pair(i, j, r_ij, r2)
-            self._continuity_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+            self._continuity_terms(i, j, r_ij, self._pair(i, j, r_ij, r2), acc)
 
     @ti.func
     def _momentum_pair(self, i, j, r_ij, r2, acc: ti.template()):
         if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
-            w, gW, u_ij = self._pair(i, j, r_ij, r2)
-            self._momentum_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+            self._momentum_terms(i, j, r_ij, self._pair(i, j, r_ij, r2), acc)
         else:
             self._wall_particle_force(r_ij, r2, acc)
 
@@ -213,9 +214,9 @@ class Solver:
     def _rates_pair(self, i, j, r_ij, r2, acc: ti.template()):
         """The one-pass integrator's pair: both sets of terms from one kernel evaluation."""
         if self.ps.kind[j] == Kind.FLUID or self.ps.kind[j] == Kind.GHOST:
-            w, gW, u_ij = self._pair(i, j, r_ij, r2)
-            self._continuity_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
-            self._momentum_terms(i, j, r_ij, r2, w, gW, u_ij, acc)
+            pair = self._pair(i, j, r_ij, r2)
+            self._continuity_terms(i, j, r_ij, pair, acc)
+            self._momentum_terms(i, j, r_ij, pair, acc)
         else:
             self._wall_particle_force(r_ij, r2, acc)
 
