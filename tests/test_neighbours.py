@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 
-@pytest.fixture(scope="module")
-def searched(taichi_cpu):
-    ti = taichi_cpu
+def _search(ti, boundary_particles: bool):
+    """1500 fluid and 200 boundary particles scattered at random, searched by the grid:
+    positions, h, the fluid count, each fluid particle's neighbour count and index sum, the
+    order of a first build, and the grid."""
     from taichi_sph.sph.neighbours import NeighbourGrid
     from taichi_sph.sph.particles import Particles
 
@@ -19,7 +20,8 @@ def searched(taichi_cpu):
     x[-3:] = [[2.0, 0.1], [0.25, 0.9], [-0.1, -0.1]]  # boundary particles far from the water
     ps.load(x[:n_fluid], np.full(n_fluid, 1000.0), np.full(n_fluid, 0.1),
             x[n_fluid:], np.ones(n_boundary, np.int32))
-    grid = NeighbourGrid(ps, (-0.5, 2.5, -0.5, 1.0), 2 * h, ti.f32)
+    grid = NeighbourGrid(ps, (-0.5, 2.5, -0.5, 1.0), 2 * h, ti.f32,
+                         boundary_particles=boundary_particles)
     count = ti.field(ti.i32, n_fluid)
     index_sum = ti.field(ti.i64, n_fluid)
 
@@ -43,21 +45,32 @@ def searched(taichi_cpu):
     return xs, h, n_fluid, count.to_numpy(), index_sum.to_numpy(), order1, grid
 
 
+def _brute_force(xs, h, n_fluid, candidates):
+    """Neighbour count and index sum of each fluid particle among ``candidates`` (a mask of
+    the particles), by an O(N^2) search, and the fluid particles that no pair at the f32
+    rounding distance from 2h makes ambiguous (such a pair can go either way)."""
+    d = np.linalg.norm(xs[:n_fluid, None, :] - xs[None, :, :], axis=2)
+    near = (d < 2 * h) & ~np.eye(n_fluid, len(xs), dtype=bool) & candidates[None, :]
+    ok = ~(np.abs(d - 2 * h) < 1e-6).any(axis=1)
+    j = np.arange(len(xs))
+    return near.sum(axis=1), (near * j[None, :]).sum(axis=1), ok
+
+
+@pytest.fixture(scope="module")
+def searched(taichi_cpu):
+    return _search(taichi_cpu, boundary_particles=True)
+
+
 def test_neighbour_sets_equal_brute_force(searched):
     """Every fluid particle finds exactly the particles within 2h that a brute-force O(N^2)
     search finds (compared as count and index sum), including particles at the edges of the
     water, where the grid ends one cell row beyond it; a particle alone finds none. Exact: it
     is a set."""
     xs, h, n_fluid, count, index_sum, _, _ = searched
-    d = np.linalg.norm(xs[:n_fluid, None, :] - xs[None, :, :], axis=2)
-    # pairs at the f32 rounding distance from 2h can go either way: exclude them
-    near = (d < 2 * h) & ~np.eye(n_fluid, len(xs), dtype=bool)
-    ambiguous = np.abs(d - 2 * h) < 1e-6
-    ok = ~ambiguous.any(axis=1)
+    near_count, near_sum, ok = _brute_force(xs, h, n_fluid, np.ones(len(xs), bool))
     assert ok.sum() > 0.95 * n_fluid
-    np.testing.assert_array_equal(count[ok], near.sum(axis=1)[ok])
-    j = np.arange(len(xs))
-    np.testing.assert_array_equal(index_sum[ok], (near * j[None, :]).sum(axis=1)[ok])
+    np.testing.assert_array_equal(count[ok], near_count[ok])
+    np.testing.assert_array_equal(index_sum[ok], near_sum[ok])
     assert count[4] == 0  # the particle placed alone
 
 
@@ -74,3 +87,17 @@ def test_build_is_deterministic_and_stable(searched):
     assert np.all(np.diff(sorted_cells) >= 0)
     same = np.diff(sorted_cells) == 0
     assert np.all(np.diff(order2)[same] > 0)
+
+
+def test_grid_without_boundary_particles(taichi_cpu):
+    """With ``boundary_particles = False`` (walls whose Lennard-Jones force comes from the
+    wall lines) the searches find exactly the fluid neighbours within 2h and no boundary
+    particle: exact, it is a set."""
+    xs, h, n_fluid, count, index_sum, _, _ = _search(taichi_cpu, boundary_particles=False)
+    fluid = np.arange(len(xs)) < n_fluid
+    near_count, near_sum, ok = _brute_force(xs, h, n_fluid, fluid)
+    assert ok.sum() > 0.95 * n_fluid
+    np.testing.assert_array_equal(count[ok], near_count[ok])
+    np.testing.assert_array_equal(index_sum[ok], near_sum[ok])
+    with_boundary, _, _ = _brute_force(xs, h, n_fluid, np.ones(len(xs), bool))
+    assert (with_boundary > near_count).sum() > 100  # the boundary particles were in reach

@@ -128,24 +128,42 @@ class Walls:
                 best, dist2, d_n, inside = s, d2, (x - a).dot(n), 0.0 <= proj <= self.length[s]
         return best, d_n, inside
 
+    @ti.func
+    def find_mirrors(self, i):
+        """Which walls mirror fluid particle i: per wall group, its nearest segment if the
+        particle lies within 2h of it, over it, on the fluid side; else -1."""
+        for g in range(self.n_groups):
+            s, d_n, inside = self.nearest(self.ps.x[i], g)
+            self.mirror[i, g] = s if inside and 0.0 < d_n < 2.0 * self.h else -1
+
     @ti.kernel
     def make_ghosts(self, X: float, U: float, A: float):
         """Move the paddle to X (velocity U, acceleration A), then mirror every fluid particle
         within 2h of a wall group across that group's nearest segment (paper Fig. 1). Only
         the search for the nearest segments runs in parallel: the other loops take less on
         one core than a parallel loop's dispatch (docs/performance.md, "Launches")."""
-        ps = self.ps
         self.paddle_x[None] = X
+        for i in range(self.ps.n_fluid):
+            self.find_mirrors(i)
+        self._place_ghosts(X, U, A)
+
+    @ti.kernel
+    def place_ghosts(self, X: float, U: float, A: float):
+        """``make_ghosts`` for a step whose particle loop has already moved the paddle to X
+        (``paddle_x``) and found the mirrors (``find_mirrors``): saves a parallel loop."""
+        self._place_ghosts(X, U, A)
+
+    @ti.func
+    def _place_ghosts(self, X, U, A):
+        """The paddle's particles to X, the ghosts of the mirrors found, packed in the order
+        of the fluid, and their state."""
+        ps = self.ps
         ti.loop_config(serialize=True)
         for k in range(ps.n_boundary):  # the paddle's boundary particles follow X0(t)
             i = ps.n_fluid + k
             if ps.kind[i] == Kind.PADDLE:
                 ps.x[i] = ps.x_rest[k] + ti.Vector([X, 0.0])
                 ps.u[i] = ti.Vector([U, 0.0])
-        for i in range(ps.n_fluid):  # which walls mirror particle i
-            for g in range(self.n_groups):
-                s, d_n, inside = self.nearest(ps.x[i], g)
-                self.mirror[i, g] = s if inside and 0.0 < d_n < 2.0 * self.h else -1
         slot = 0
         ti.loop_config(serialize=True)
         for i in range(ps.n_fluid):  # their ghosts, packed in the order of the fluid

@@ -7,7 +7,9 @@ cell, prefix-sum the counts into cell starts, scatter particle indices into ``or
 index order (and their positions into ``x_sorted``). Serial passes make the order inside a
 cell, and with it every neighbour sum, the same on every run and for every thread count:
 same input, same output bits. Particles outside the box (walls far from the water) go to an
-extra last cell that no search visits.
+extra last cell that no search visits, and so do all the boundary particles when nothing
+reads them (``boundary_particles = False``: the walls' Lennard-Jones force is taken from the
+wall lines, so the boundary particles would only be candidates to test and skip).
 
 Cells are h wide (``CELLS_PER_SUPPORT`` = 2 across the support 2h): a search visits the 5x5
 cells around a particle, 42 candidates on the initial lattice for its 21 neighbours, where
@@ -27,8 +29,9 @@ CELLS_PER_SUPPORT = 2  # cells across the kernel support 2h: a search visits (2 
 
 @ti.data_oriented
 class NeighbourGrid:
-    def __init__(self, ps, domain, support: float, real):
+    def __init__(self, ps, domain, support: float, real, boundary_particles: bool = True):
         self.ps = ps
+        self.boundary_particles = boundary_particles  # do searches find the boundary particles
         x_min, x_max, y_min, y_max = domain
         self.support = support
         self.cell_size = support / CELLS_PER_SUPPORT
@@ -80,6 +83,9 @@ class NeighbourGrid:
             cell = n_cells
             if 0 <= c[0] < nx and c[1] >= 0 and self.cell_index(c[0], c[1]) < n_cells:
                 cell = self.cell_index(c[0], c[1])
+            if ti.static(not self.boundary_particles):  # noqa: SIM102 (a compile-time if)
+                if ps.n_fluid <= i < ps.n_real:
+                    cell = n_cells
             self.cell[i] = cell
             self.start[cell + 1] += 1
         ti.loop_config(serialize=True)

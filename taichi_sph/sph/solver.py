@@ -97,7 +97,8 @@ class Solver:
                            rho0=self.rho0, B=self.B, g=g,
                            hydrostatic_ghosts=num["ghost_pressure"] == "hydrostatic",
                            no_slip=bnd["no_slip"])
-        self.grid = NeighbourGrid(self.ps, setup.domain, KAPPA * self.h, real)
+        self.grid = NeighbourGrid(self.ps, setup.domain, KAPPA * self.h, real,
+                                  boundary_particles=not self.lj_line)
         self.a_max = ti.field(real, ())   # max |du/dt| over the fluid, for the time step
         self.mu_max = ti.field(real, ())  # max_ij |u_ij . r_ij| / (r^2 + phi^2)
         self.most_neighbours = ti.field(ti.i32, ())  # most neighbours any particle had
@@ -122,7 +123,8 @@ class Solver:
         m = self.motion
         if m is None:
             return 0.0, 0.0, 0.0
-        return float(m.position(t)), float(m.velocity(t)), float(m.acceleration(t))
+        X, U, A = m.kinematics(t)
+        return float(X), float(U), float(A)
 
     # --- per-pair physics, called for every neighbour j of fluid particle i ---------------
 
@@ -371,16 +373,19 @@ class Solver:
         return self._next_dt()
 
     @ti.kernel
-    def _predict(self, dt: float):
+    def _predict(self, dt: float, X: float):
         """The one-pass step's predictor: keep u and rho, then move x by dt (half a step) with
-        u, and predict u and rho at the half step with the rates of the last evaluation."""
+        u, and predict u and rho at the half step with the rates of the last evaluation; with
+        the paddle at X, the walls that mirror each particle where it now is."""
         ps = self.ps
+        self.walls.paddle_x[None] = X
         for i in range(ps.n_fluid):
             ps.u0[i], ps.rho0[i] = ps.u[i], ps.rho[i]
             ps.x[i] += dt * (ps.u[i] + ps.u_xsph[i])
             ps.u[i] = self._damped(ps.u[i] + dt * ps.a[i], ps.x[i], dt)
             ps.rho[i] += dt * ps.drho[i]
             self._pressure(i)
+            self.walls.find_mirrors(i)
 
     @ti.kernel
     def _correct(self, dt: float) -> float:
@@ -403,9 +408,9 @@ class Solver:
         if self.steps % REORDER_EVERY == 0:  # 0. order
             self.grid.sort_fluid()
         if self.leapfrog:
-            self._predict(0.5 * dt)
             X, U, A = self._paddle(self.t + 0.5 * dt)
-            self.walls.make_ghosts(X, U, A)
+            self._predict(0.5 * dt, X)
+            self.walls.place_ghosts(X, U, A)
             self.grid.build()
             self._rates()
             self.dt = self._correct(dt)

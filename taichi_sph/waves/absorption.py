@@ -106,16 +106,21 @@ class AbsorbingPaddle:
         return (self.X_k + self.U_k * tau + 0.5 * (self.U_next - self.U_k) * rising**2
                 / self.dt_sample + (self.U_next - self.U_k) * (tau - rising))
 
+    def kinematics(self, t):
+        """(X, U, dU/dt) of the target plus the correction (the piston's ``kinematics``)."""
+        X, U, A = self.target.kinematics(t)
+        inside = (np.asarray(t, float) - self.t_k) < self.dt_sample
+        return (X + self._X_c(t), U + self._U_c(t),
+                A + np.where(inside, (self.U_next - self.U_k) / self.dt_sample, 0.0))
+
     def position(self, t):
-        return self.target.position(t) + self._X_c(t)
+        return self.kinematics(t)[0]
 
     def velocity(self, t):
-        return self.target.velocity(t) + self._U_c(t)
+        return self.kinematics(t)[1]
 
     def acceleration(self, t):
-        inside = (np.asarray(t, float) - self.t_k) < self.dt_sample
-        return self.target.acceleration(t) + np.where(
-            inside, (self.U_next - self.U_k) / self.dt_sample, 0.0)
+        return self.kinematics(t)[2]
 
     def feedback(self, t: float, eta_measured: float) -> None:
         """A new measurement eta_m at time t (a sample of the run's gauges)."""

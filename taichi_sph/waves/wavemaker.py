@@ -160,23 +160,26 @@ class PistonWavemaker:
         return _as_output(self._steady(t)[0])
 
     # --- ramped motion, as used by the simulation ----------------------------
-    def position(self, t):
-        """Paddle position X(t) = r(t) X0(t) [m]; t [s], scalar or array."""
-        r, _, _ = ramp(t, self.t_ramp)
-        x0, _, _ = self._steady(t)
-        return _as_output(r * x0)
-
-    def velocity(self, t):
-        """Paddle velocity U = dX/dt = r' X0 + r X0' [m/s] (exact, product rule)."""
-        r, dr, _ = ramp(t, self.t_ramp)
-        x0, v0, _ = self._steady(t)
-        return _as_output(dr * x0 + r * v0)
-
-    def acceleration(self, t):
-        """Paddle acceleration d2X/dt2 = r'' X0 + 2 r' X0' + r X0'' [m/s^2] (exact)."""
+    def kinematics(self, t):
+        """Paddle position X = r X0 [m], velocity U = r' X0 + r X0' [m/s] and acceleration
+        r'' X0 + 2 r' X0' + r X0'' [m/s^2] at t [s] (exact, product rule), from one
+        evaluation of the ramp and of X0: the solver asks for all three every step."""
         r, dr, d2r = ramp(t, self.t_ramp)
         x0, v0, a0 = self._steady(t)
-        return _as_output(d2r * x0 + 2.0 * dr * v0 + r * a0)
+        return (_as_output(r * x0), _as_output(dr * x0 + r * v0),
+                _as_output(d2r * x0 + 2.0 * dr * v0 + r * a0))
+
+    def position(self, t):
+        """Paddle position X(t) = r(t) X0(t) [m]; t [s], scalar or array."""
+        return self.kinematics(t)[0]
+
+    def velocity(self, t):
+        """Paddle velocity U = dX/dt [m/s]."""
+        return self.kinematics(t)[1]
+
+    def acceleration(self, t):
+        """Paddle acceleration d2X/dt2 [m/s^2]."""
+        return self.kinematics(t)[2]
 
     def __repr__(self):
         return (f"PistonWavemaker(H={self.H}, T={self.T}, d={self.d}, "
