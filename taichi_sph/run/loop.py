@@ -208,9 +208,8 @@ class Recorder:
             self.gauges.write(t, free_surface(x, s.dx, self.gauge_x, h=s.h) - self.swl)
         if not self.paddle:
             return
-        X = float(self.motion.position(t))
-        row = [X, float(self.motion.velocity(t)),
-               wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)]
+        X, U, _ = (float(v) for v in self.motion.kinematics(t))
+        row = [X, U, wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)]
         if self.absorbing:  # the surface in front of the paddle, and what it makes of it
             eta = float(free_surface(x, s.dx, [X + self.motion.ahead], h=s.h)[0] - self.swl)
             self.motion.feedback(t, eta)

@@ -145,24 +145,24 @@ class Walls:
         self.paddle_x[None] = X
         for i in range(self.ps.n_fluid):
             self.find_mirrors(i)
-        self._place_ghosts(X, U, A)
+        self._place_ghosts(U, A)
 
     @ti.kernel
-    def place_ghosts(self, X: float, U: float, A: float):
-        """``make_ghosts`` for a step whose particle loop has already moved the paddle to X
+    def place_ghosts(self, U: float, A: float):
+        """``make_ghosts`` for a step whose particle loop has already moved the paddle
         (``paddle_x``) and found the mirrors (``find_mirrors``): saves a parallel loop."""
-        self._place_ghosts(X, U, A)
+        self._place_ghosts(U, A)
 
     @ti.func
-    def _place_ghosts(self, X, U, A):
-        """The paddle's particles to X, the ghosts of the mirrors found, packed in the order
-        of the fluid, and their state."""
+    def _place_ghosts(self, U, A):
+        """The paddle's particles to paddle_x, the ghosts of the mirrors found, packed in the
+        order of the fluid, and their state."""
         ps = self.ps
         ti.loop_config(serialize=True)
         for k in range(ps.n_boundary):  # the paddle's boundary particles follow X0(t)
             i = ps.n_fluid + k
             if ps.kind[i] == Kind.PADDLE:
-                ps.x[i] = ps.x_rest[k] + ti.Vector([X, 0.0])
+                ps.x[i] = ps.x_rest[k] + ti.Vector([self.paddle_x[None], 0.0])
                 ps.u[i] = ti.Vector([U, 0.0])
         slot = 0
         ti.loop_config(serialize=True)

@@ -410,7 +410,7 @@ class Solver:
         if self.leapfrog:
             X, U, A = self._paddle(self.t + 0.5 * dt)
             self._predict(0.5 * dt, X)
-            self.walls.place_ghosts(X, U, A)
+            self.walls.place_ghosts(U, A)
             self.grid.build()
             self._rates()
             self.dt = self._correct(dt)
