@@ -20,7 +20,12 @@ def _case_args(p):
 
 def _backend_args(p):
     p.add_argument("--arch", choices=ARCHES, default="cpu", help="Taichi backend (default cpu)")
-    p.add_argument("--threads", type=int, help="CPU threads (default: all cores)")
+    p.add_argument("--threads", type=int,
+                   help="CPU threads, and processes of the post-processing (default: all cores)")
+
+
+def _workers_arg(p):
+    p.add_argument("--workers", type=int, help="processes (default: one per core)")
 
 
 def _load(args):
@@ -43,7 +48,8 @@ def cmd_run(args):
     arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
     print_preflight(cfg, arch=arch, measure=False)
     summary = run_case(cfg, out, resume=args.resume, progress=False if args.quiet else None)
-    post_process(out, render=not args.no_render, analyze=summary["status"] == "completed")
+    post_process(out, render=not args.no_render, analyze=summary["status"] == "completed",
+                 workers=args.threads)
     print(f"{summary['status']}: {summary['steps']} steps to t = {summary['t']:.3f} s in "
           f"{summary['wall_seconds']:.1f} s ({summary['particle_steps_per_second'] / 1e6:.2f} M "
           f"particle-steps/s); run directory {out}")
@@ -64,7 +70,7 @@ def cmd_render(args):
     from .viz.frames import render_run
 
     result = render_run(args.run_dir, zoom=args.zoom, fps=args.fps, width=args.width,
-                        every=args.every, vmax=args.vmax)
+                        every=args.every, vmax=args.vmax, workers=args.workers)
     print(f"{len(result['frames'])} frames and {result['gif']} "
           f"(|u| scale 0-{result['vmax']:g} m/s)")
     return 0
@@ -74,7 +80,7 @@ def cmd_analyze(args):
     from .postprocess import post_process
 
     run_dir = Path(args.run_dir)
-    post_process(run_dir, render=False)
+    post_process(run_dir, render=False, workers=args.workers)
     print(f"analysis written to {run_dir / 'summary.json'}")
     return 0
 
@@ -128,6 +134,7 @@ def build_parser():
     p.add_argument("--width", type=int, default=960)
     p.add_argument("--every", type=int, default=1, help="use every n-th snapshot")
     p.add_argument("--vmax", type=float, help="top of the |u| colour scale [m/s]")
+    _workers_arg(p)
     p.set_defaults(func=cmd_render)
     p = sub.add_parser("sweep", help="run many beach cases and gather their breaker indices")
     p.add_argument("cases", nargs="*", help="cases run as they are (e.g. case1 case2 case3)")
@@ -143,6 +150,7 @@ def build_parser():
     p.set_defaults(func=cmd_sweep)
     p = sub.add_parser("analyze", help="rerun the analysis of a run directory")
     p.add_argument("run_dir")
+    _workers_arg(p)
     p.set_defaults(func=cmd_analyze)
     p = sub.add_parser("compare", help="Stokes-check results of flume runs side by side")
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")

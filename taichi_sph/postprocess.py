@@ -9,12 +9,15 @@ from pathlib import Path
 from .rundir import RunDir, load_summary
 
 
-def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
+def post_process(run_dir, *, render: bool = True, analyze: bool = True,
+                 workers: int | None = None) -> None:
     """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
     an unstable run's records end early. What applies follows from summary.json: the Stokes
     check and the velocity field for a flume without beach, the breaker and run-up analyses
     for a beach, the wave statistics of every wave run with gauges, the ring-down of a
-    tank's standing wave, and the reflection analysis where the case names its gauges."""
+    tank's standing wave, and the reflection analysis where the case names its gauges.
+    The work over snapshots (surface profiles, frames, ParaView files) runs on ``workers``
+    processes, default one per core (``workers.map_blocks``)."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     case = _case_output(run_dir)
@@ -32,7 +35,7 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
         from .viz.runup_plot import plot_runup
         from .viz.surf_figures import breaker_figures
 
-        analyze_breaking(run_dir)
+        analyze_breaking(run_dir, workers=workers)
         analyze_runup(run_dir)
         breaker_figures(run_dir)
         plot_runup(run_dir)
@@ -48,15 +51,15 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True) -> None:
     if render and case.get("render", True):
         from .viz.frames import render_run
 
-        render_run(run_dir, fps=case.get("fps", 10))
+        render_run(run_dir, fps=case.get("fps", 10), workers=workers)
         if analyze and summary.get("beach"):
             from .viz.surf_figures import surf_zone_frames
 
-            surf_zone_frames(run_dir)
+            surf_zone_frames(run_dir, workers=workers)
     if case.get("vtk", True):
         from .viz.paraview import write_vtk
 
-        write_vtk(run_dir)
+        write_vtk(run_dir, workers=workers)
     from .viz.html_report import write_report
 
     write_report(run_dir)

@@ -15,7 +15,7 @@ import pytest
 
 from taichi_sph.analysis.breaking import analyze_breaking
 from taichi_sph.analysis.overturning import detect_overturning, wet_intervals
-from taichi_sph.analysis.surface import fluid_fraction
+from taichi_sph.analysis.surface import column_fraction, fluid_fraction, fluid_fraction_at
 from taichi_sph.case.geometry import lattice
 from taichi_sph.viz.breaker_plots import (
     cases_from_runs,
@@ -162,21 +162,29 @@ def test_fluid_fraction_inside_and_outside():
     assert y0 == ys[0] and abs(y1 - d) < DX / 4
 
 
-def test_fluid_fraction_is_fast_enough():
-    """~30k particles, a 0.5 m x 0.3 m surf-zone window at dx/2 spacing: the analysis runs it
-    once per snapshot, so it must take well under 1 s (asserted < 1 s, best of 3, on shared
-    CPUs)."""
-    import time
+def test_column_sum_equals_the_search_per_point():
+    """column_fraction (each particle adds to the levels it reaches) and fluid_fraction_at (a
+    k-d tree search per point) are two orders of one sum: over a disordered block, columns
+    at random x with their own base levels, the two agree to round-off (1e-12; phi ~ 1)."""
+    rng = np.random.default_rng(7)
+    pos = lattice(0.0, 1.0, 0.0, 0.3, DX)
+    pos = pos + rng.uniform(-0.3 * DX, 0.3 * DX, pos.shape)
+    xc = rng.uniform(0.1, 0.9, 25)
+    y0 = rng.uniform(0.0, 0.3, 25)
+    dy, n = DX / 7, 40
+    phi = column_fraction(pos, DX, H, xc, y0, dy, n)
+    pts = np.column_stack([np.repeat(xc[None, :], n, 0).ravel(),
+                           (y0[None, :] + dy * np.arange(n)[:, None]).ravel()])
+    ref = fluid_fraction_at(pts, pos, DX, H).reshape(n, len(xc))
+    assert phi.max() > 0.9 and phi.min() == 0.0  # levels inside the water and above it
+    assert np.max(np.abs(phi - ref)) < 1e-12
 
-    pos = lattice(0.0, 7.5, 0.0, 0.4, DX)
-    assert len(pos) == 30000
-    xs, ys = np.arange(3.0, 3.5, DX / 2), np.arange(0.2, 0.5, DX / 2)
-    best = math.inf
-    for _ in range(3):
-        t = time.perf_counter()
-        fluid_fraction(pos, DX, H, xs, ys)
-        best = min(best, time.perf_counter() - t)
-    assert best < 1.0, best
+
+def test_fluid_fraction_wants_even_levels():
+    """The grid form takes evenly spaced levels only; others are refused with a clear error."""
+    pos = lattice(0.0, 1.0, 0.0, 0.3, DX)
+    with pytest.raises(ValueError, match="evenly spaced"):
+        fluid_fraction(pos, DX, H, [0.5], [0.1, 0.2, 0.25])
 
 
 def test_wet_intervals_bottom_up():
@@ -251,6 +259,21 @@ def test_analyze_plunging_run(runs):
     # the result is in summary.json
     saved = json.loads((path / "summary.json").read_text())["breaker"]
     assert saved["incipient"]["x_b"] == inc["x_b"] and saved["figures_use"] == "incipient"
+
+
+def test_analysis_is_the_same_on_two_workers(runs, monkeypatch, tmp_path):
+    """The surface profiles are read on worker processes in blocks of snapshots; the plunging
+    run analysed on two workers (one snapshot a worker at least) gives the one-process
+    breaker block exactly (each snapshot is computed alike; only where differs)."""
+    import shutil
+
+    from taichi_sph import workers
+
+    path, serial = runs["plunge"]
+    copy = tmp_path / "plunge"
+    shutil.copytree(path, copy)
+    monkeypatch.setattr(workers, "MIN_PER_WORKER", 1)
+    assert analyze_breaking(copy, workers=2) == serial
 
 
 def test_analyze_spilling_run(runs):

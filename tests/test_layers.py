@@ -6,6 +6,7 @@
     case/, waves/                    case files and geometry; wave theory (numpy)
     analysis/, viz/                  read the run directory only (numpy, scipy, matplotlib)
     rundir                           the run directory: the one interface between them
+    workers                          a map over snapshots on processes (standard library only)
 
 The rules are structural facts about the code, so they hold exactly: no tolerance.
 """

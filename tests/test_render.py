@@ -227,3 +227,20 @@ def test_make_gif_from_paths(run, tmp_path):
     _, _, result = run
     gif = frames.make_gif(result["frames"][:3], tmp_path / "a.gif", fps=4)
     assert iio.imread(gif, index=None).shape[0] == 3
+
+
+def test_frames_and_gif_same_on_two_workers(run, tmp_path, monkeypatch):
+    """Frames are drawn on worker processes in blocks of snapshots, each block with its own
+    figure: the PNGs and the GIF made on two workers are byte for byte those of one process."""
+    import shutil
+
+    from taichi_sph import workers
+
+    run_dir, _, serial = run
+    other = tmp_path / "other"
+    shutil.copytree(run_dir, other, ignore=shutil.ignore_patterns("frames", "*.gif"))
+    monkeypatch.setattr(workers, "MIN_PER_WORKER", 1)
+    result = frames.render_run(other, width=480, fps=5, workers=2)
+    for a, b in zip(serial["frames"], result["frames"], strict=True):
+        assert Path(a).read_bytes() == Path(b).read_bytes()
+    assert Path(serial["gif"]).read_bytes() == Path(result["gif"]).read_bytes()

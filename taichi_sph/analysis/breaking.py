@@ -247,13 +247,15 @@ def _constants(summary):
 
 
 def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_deg=60.0,
-                     height_drop=0.2, min_depth=None, t_window=None, write=True):
+                     height_drop=0.2, min_depth=None, t_window=None, write=True,
+                     workers=None):
     """Break point, breaker indices and breaker type of a run; writes summary["breaker"].
 
     See the module docstring for the definitions and thresholds. Keyword overrides: gap_min
     (0.1 H0), jet_min_extent (H_b/4), steep_face_deg (60), height_drop (0.2), min_depth
-    (0.2 H0), t_window ((t0, t1) instead of the developed-train window).
-    Returns the dict written (JSON-safe; null where a value does not exist).
+    (0.2 H0), t_window ((t0, t1) instead of the developed-train window); workers: processes
+    that read the snapshots (default one per core). Returns the dict written (JSON-safe;
+    null where a value does not exist).
     """
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
@@ -279,7 +281,7 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
         ev["note"] = "no still-water level, wave period or snapshots"
         return _finish(run_dir, result, write)
 
-    prof = surface_profiles(run_dir, summary, gap_min=gap_min)
+    prof = surface_profiles(run_dir, summary, gap_min=gap_min, workers=workers)
     xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
     if t_window is not None:
         t_dev = np.full(len(xs), float(t_window[0]))

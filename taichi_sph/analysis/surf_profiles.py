@@ -16,7 +16,7 @@ counts for ``incipient`` only if a crest above still water lies within half a lo
 wavelength seaward of it; the first one in the developed train is taken (the ramp's first,
 smaller waves break further shoreward), or the first of all if none is in it.
 
-Sub-bed fill: free_surface scans up from the lowest particle within 2h, and over a sloping bed
+Sub-bed fill: free_surface scans up from the lowest particle, and over a sloping bed
 that particle lies seaward and below the local bed, where phi < 1/2, so the column reads dry
 (NaN). The analysis therefore gives free_surface the particles above y_cut = swl - 1.5 H_ref
 - 4h (well below any trough; this also makes it ~2x cheaper in deep water) plus a fixed
@@ -33,12 +33,14 @@ least one period (else H(x) is NaN). ``t_window=(t0, t1)`` overrides it with fix
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
 from ..rundir import RunDir, load_snapshot, load_summary
 from ..sph.kinds import Kind
 from ..waves.theory import group_velocity, wavelength
+from ..workers import map_blocks
 from .overturning import detect_overturning
 from .surface import free_surface
 
@@ -113,12 +115,13 @@ def fluid_positions(snap: dict) -> np.ndarray:
     return pos[np.isfinite(pos).all(axis=1)]
 
 
-def surface_profiles(run_dir, summary=None, *, gap_min=None, overturning=True):
+def surface_profiles(run_dir, summary=None, *, gap_min=None, overturning=True, workers=None):
     """eta(x, t) and the overturning regions of every snapshot, as analyze_breaking sees them.
 
     Returns a dict: ``xs`` [m], ``t`` [s], ``eta[len(t), len(xs)]`` [m] (NaN where dry),
     ``depth`` = h(xs) [m], ``bed`` (bx, by), ``x_shore``, ``toe``, ``overturn``: per snapshot
     the :func:`detect_overturning` result (or None), ``window`` (x0, x1, y0, y1) of that search.
+    The snapshots are read on ``workers`` processes (default one per core).
     """
     summary = load_summary(run_dir) if summary is None else summary
     dx, h = float(summary["dx"]), float(summary["h"])
@@ -147,20 +150,30 @@ def surface_profiles(run_dir, summary=None, *, gap_min=None, overturning=True):
     y_cut = swl - 1.5 * H_ref - 4 * h
     fill = _sub_bed_fill(bx, by, xs[0], xs[-1], dx, h, floor=y_cut)
     entries = RunDir(run_dir).snapshot_entries(summary)
-    ts, eta, overturn = [], [], []
+    rows = map_blocks(partial(_profile_block, xs=xs, bed=(bx, by), fill=fill, y_cut=y_cut,
+                              dx=dx, h=h, search=((xs[0], x_hi), (y_lo, y_hi)),
+                              gap_min=gap_min, overturning=overturning), entries, workers)
+    ts = [e["t"] for e in entries]
+    return {"xs": xs, "t": np.array(ts),
+            "eta": np.array([r[0] - swl for r in rows]).reshape(len(ts), len(xs)),
+            "depth": depth, "bed": (bx, by), "x_shore": x_shore, "toe": toe,
+            "overturn": [r[1] for r in rows], "window": (float(xs[0]), x_hi, y_lo, y_hi)}
+
+
+def _profile_block(entries, *, xs, bed, fill, y_cut, dx, h, search, gap_min, overturning):
+    """(surface height y(xs), overturning or None) of each snapshot entry of a block."""
+    bx, by = bed
+    bed_at = lambda x: np.interp(x, bx, by)  # noqa: E731
+    out = []
     for e in entries:
-        t, fluid = e["t"], fluid_positions(load_snapshot(e["path"]))
+        fluid = fluid_positions(load_snapshot(e["path"]))
         band = fluid[(fluid[:, 1] >= y_cut) & (fluid[:, 0] >= xs[0] - 3 * h)
                      & (fluid[:, 0] <= xs[-1] + 3 * h)]
         y = free_surface(np.concatenate([band, fill]), dx, xs, h=h)
-        y[y - bed(xs) < 0.5 * dx] = np.nan  # only the sub-bed fill: dry
-        ts.append(t)
-        eta.append(y - swl)
-        overturn.append(detect_overturning(fluid, dx, h, (xs[0], x_hi), (y_lo, y_hi),
-                                           gap_min=gap_min, bed=bed) if overturning else None)
-    return {"xs": xs, "t": np.array(ts), "eta": np.array(eta).reshape(len(ts), len(xs)),
-            "depth": depth, "bed": (bx, by), "x_shore": x_shore, "toe": toe,
-            "overturn": overturn, "window": (float(xs[0]), x_hi, y_lo, y_hi)}
+        y[y - bed_at(xs) < 0.5 * dx] = np.nan  # only the sub-bed fill: dry
+        out.append((y, detect_overturning(fluid, dx, h, *search, gap_min=gap_min, bed=bed_at)
+                    if overturning else None))
+    return out
 
 
 def developed_start(xs, depth, wave, floor=1e-3):

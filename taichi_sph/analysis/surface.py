@@ -11,21 +11,23 @@ seen; a plunging jet over an air pocket is seen at the pocket's lower edge, as a
 gauge that is wetted from below would see it.
 """
 
+import math
+
 import numpy as np
 from scipy.spatial import cKDTree
 
 from ..sph.kernel_numpy import KAPPA, cubic_spline
 
-#: Most grid points of one fluid-fraction evaluation in ``free_surface`` (bounds its memory).
-CHUNK_POINTS = 40_000
+#: Most (particle, level) terms that ``column_fraction`` holds at once (bounds its memory).
+PAIR_LEVELS_PER_CHUNK = 100_000
 
 
 def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
     """Height y of the free surface above each x in xs [m]; NaN where the column is dry.
 
-    The columns are scanned at dy = dx/2 (phi varies on the kernel's scale 2h), all at once on
-    one grid per chunk of columns; then each crossing is resolved at dx/16 inside its
-    bracketing step and interpolated linearly.
+    The columns are scanned at dy = dx/2 (phi varies on the kernel's scale 2h), all at once,
+    from the lowest particle to 2h above the highest; then each crossing is resolved at dx/16
+    inside its bracketing step and interpolated linearly.
     """
     pos = np.asarray(pos, float).reshape(-1, 2)
     pos = pos[np.isfinite(pos).all(axis=1)]
@@ -34,33 +36,21 @@ def free_surface(pos: np.ndarray, dx: float, xs, *, h: float) -> np.ndarray:
     if not len(pos) or not len(xs):
         return out
     coarse, fine, R = dx / 2, dx / 16, KAPPA * h
-    order = np.argsort(xs)
-    ys_all = np.arange(pos[:, 1].min(), pos[:, 1].max() + R + coarse, coarse)
-    per_chunk = max(1, CHUNK_POINTS // len(ys_all))
-    for start in range(0, len(xs), per_chunk):
-        cols = order[start:start + per_chunk]
-        xc = xs[cols]
-        near = pos[(pos[:, 0] >= xc.min() - R) & (pos[:, 0] <= xc.max() + R)]
-        if not len(near):
-            continue
-        ys = ys_all[(ys_all >= near[:, 1].min() - coarse)
-                    & (ys_all <= near[:, 1].max() + R + coarse)]
-        phi = fluid_fraction(near, dx, h, xc, ys)  # [len(ys), len(xc)]
-        wet = phi >= 0.5
-        first_wet = np.argmax(wet, axis=0)
-        above = ~wet & (np.arange(len(ys))[:, None] > first_wet[None, :])
-        k = np.argmax(above, axis=0)  # first dry level above the connected column
-        ok = wet.any(axis=0) & above.any(axis=0)
-        if not ok.any():
-            continue
-        y_lo = ys[k[ok] - 1]
-        yf = y_lo[None, :] + fine * np.arange(9)[:, None]  # [9, n]: the bracketing step
-        pts = np.column_stack([np.broadcast_to(xc[ok], yf.shape).ravel(), yf.ravel()])
-        pf = fluid_fraction_at(pts, near, dx, h).reshape(yf.shape)
-        j = np.maximum(np.argmax(pf < 0.5, axis=0), 1)
-        n = np.arange(pf.shape[1])
-        p0, p1 = pf[j - 1, n], pf[j, n]
-        out[cols[ok]] = yf[j - 1, n] + fine * (p0 - 0.5) / (p0 - p1)
+    ys = np.arange(pos[:, 1].min(), pos[:, 1].max() + R + coarse, coarse)
+    sorted_xy = _by_x(pos)
+    wet = _column_fraction(sorted_xy, dx, h, xs, ys[0], coarse, len(ys)) >= 0.5  # [ys, xs]
+    first_wet = np.argmax(wet, axis=0)
+    above = ~wet & (np.arange(len(ys))[:, None] > first_wet[None, :])
+    k = np.argmax(above, axis=0)  # first dry level above the connected column
+    ok = wet.any(axis=0) & above.any(axis=0)
+    if not ok.any():
+        return out
+    y_lo = ys[k[ok] - 1]
+    pf = _column_fraction(sorted_xy, dx, h, xs[ok], y_lo, fine, 9)  # [9, n]: the bracketing step
+    j = np.maximum(np.argmax(pf < 0.5, axis=0), 1)
+    n = np.arange(pf.shape[1])
+    p0, p1 = pf[j - 1, n], pf[j, n]
+    out[ok] = y_lo + fine * (j - 1) + fine * (p0 - 0.5) / (p0 - p1)
     return out
 
 
@@ -68,14 +58,63 @@ def fluid_fraction(pos, dx, h, xs, ys):
     """Kernel fluid fraction phi(x, y) = sum_j dx^2 W(|(x, y) - x_j|, h) on the grid xs x ys.
 
     pos: (N, 2) particle positions [m]; dx: particle spacing (V_j = dx^2); h: smoothing
-    length [m]; xs, ys: grid coordinates (any order). Returns phi[len(ys), len(xs)]; ~1 inside
-    the water, 1/2 at its surface, 0 further than 2h from every particle.
+    length [m]; xs: column positions (any order); ys: evenly spaced increasing levels (as
+    np.arange gives). Returns phi[len(ys), len(xs)]; ~1 inside the water, 1/2 at its
+    surface, 0 further than 2h from every particle.
     """
-    xs = np.atleast_1d(np.asarray(xs, float))
     ys = np.atleast_1d(np.asarray(ys, float))
-    X, Y = np.meshgrid(xs, ys)
-    return fluid_fraction_at(np.column_stack([X.ravel(), Y.ravel()]), pos, dx, h).reshape(
-        len(ys), len(xs))
+    dy = float(ys[1] - ys[0]) if len(ys) > 1 else 1.0
+    if dy <= 0 or (len(ys) > 2 and not np.allclose(np.diff(ys), dy, rtol=1e-9, atol=0.0)):
+        raise ValueError("fluid_fraction: ys must be evenly spaced and increasing")
+    return column_fraction(pos, dx, h, xs, ys[0], dy, len(ys))
+
+
+def column_fraction(pos, dx, h, xc, y0, dy, n):
+    """The fluid fraction phi at n evenly spaced levels of each column: at the points
+    (xc[c], y0[c] + k dy), k = 0 .. n-1 (y0 one value or one per column). Returns
+    phi[n, len(xc)].
+
+    The sum is taken from the particles' side: the particles within 2h of a column in x
+    (one sort, one binary search per column), each adding dx^2 W to the levels of the column
+    that it reaches (at most 4h / dy + 1): the sum of ``fluid_fraction_at`` over the same
+    points without a search per point.
+    """
+    pos = np.asarray(pos, float).reshape(-1, 2)
+    return _column_fraction(_by_x(pos[np.isfinite(pos).all(axis=1)]), dx, h, xc, y0, dy, n)
+
+
+def _by_x(pos):
+    """x and y of the particles, sorted by x."""
+    order = np.argsort(pos[:, 0], kind="stable")
+    return pos[order, 0], pos[order, 1]
+
+
+def _column_fraction(sorted_xy, dx, h, xc, y0, dy, n):
+    px, py = sorted_xy
+    xc = np.atleast_1d(np.asarray(xc, float))
+    y0 = np.broadcast_to(np.asarray(y0, float), xc.shape)
+    ncol, R = len(xc), KAPPA * h
+    phi = np.zeros(n * ncol)
+    if not len(px) or not ncol or n < 1:
+        return phi.reshape(n, ncol)
+    lo = np.searchsorted(px, xc - R, "left")
+    count = np.searchsorted(px, xc + R, "right") - lo
+    K = min(int(math.floor(2 * R / dy)) + 1, n)  # the most levels one particle reaches
+    o = np.arange(K)[:, None]
+    chunks = max(1, int(math.ceil(int(count.sum()) * K / PAIR_LEVELS_PER_CHUNK)))
+    for cols in np.array_split(np.arange(ncol), min(chunks, ncol)):
+        c = np.repeat(cols, count[cols])  # (column, particle) pairs within 2h in x
+        first = np.cumsum(count[cols]) - count[cols]
+        j = np.repeat(lo[cols] - first, count[cols]) + np.arange(len(c))
+        rx2 = (px[j] - xc[c]) ** 2
+        yrel = py[j] - y0[c]
+        kmin = np.maximum(np.ceil((yrel - R) / dy), 0).astype(np.int64)
+        span = np.minimum(np.floor((yrel + R) / dy), n - 1).astype(np.int64) - kmin
+        d = (yrel - dy * kmin) - dy * o  # [K, pairs]: to the levels kmin + o a particle reaches
+        w = cubic_spline(np.sqrt(rx2 + d * d), h) * (o <= span)
+        cell = np.minimum(kmin * ncol + c + ncol * o, n * ncol - 1)  # (a weight 0 if clipped)
+        phi += np.bincount(cell.ravel(), weights=w.ravel(), minlength=n * ncol)
+    return dx * dx * phi.reshape(n, ncol)
 
 
 def fluid_fraction_at(points, pos, dx, h):

@@ -20,11 +20,13 @@ KAPPA = 2.0  #: support radius in units of h
 
 
 def cubic_spline(r, h):
-    """Cubic spline W(r, h), vectorised over r."""
+    """Cubic spline W(r, h), vectorised over r, as sigma/4 ((2 - q)+^3 - 4 (1 - q)+^3): the
+    two pieces above in one expression without a branch (the analyses evaluate it ~1e8 times
+    a run)."""
     q = np.asarray(r, float) / h
-    sigma = 10.0 / (7.0 * math.pi * h * h)
-    return sigma * np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3,
-                            0.25 * np.clip(2 - q, 0.0, None) ** 3)
+    a = np.maximum(2.0 - q, 0.0)
+    b = np.maximum(1.0 - q, 0.0)
+    return (2.5 / (7.0 * math.pi * h * h)) * (a * a * a - 4.0 * (b * b * b))
 
 
 def wendland_c2(r, h):

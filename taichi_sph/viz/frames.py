@@ -3,10 +3,12 @@
 Everything here reads only the run directory (``summary.json`` and ``snapshots/*.npz``, see
 ``docs/run_directory.md``), never the solver, so it can be rerun on an old run, on a machine
 without a display or a GPU. It uses numpy, matplotlib (``Figure`` + ``FigureCanvasAgg``
-directly: no pyplot, no global state, no display) and imageio for the GIF.
+directly: no pyplot, no global state, no display) and Pillow for the GIF (the writer imageio
+would call: each frame's 256-colour palette is made by the process that drew it, so the
+frames of a run are drawn and reduced on all cores, ``workers.map_blocks``).
 
 ``render_run(run_dir, *, zoom=None, fps=10, width=960, height=None, vmax=None, every=1,
-gif=True) -> dict``
+gif=True, t_range=None, name="frames", workers=None) -> dict``
     One PNG per used snapshot, ``frames/NNNNN.png`` (NNNNN = the snapshot index), and
     ``animation.gif``. Fluid particles are square markers coloured by speed |u| on one fixed
     colour scale for the whole run (``vmax``; default the 99.5th percentile of fluid |u| over
@@ -32,6 +34,7 @@ the bed at the paddle at y = 0); the moving wall (the paddle) is drawn where it 
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +47,7 @@ from PIL import Image
 
 from ..rundir import RunDir, load_snapshot, load_summary
 from ..sph.kinds import Kind
+from ..workers import map_blocks
 from .style import CMAP, FONT, WALL_FACE, WALL_LINE, frame_title, nice_ceil, paddle_shift, wall_band
 
 DPI = 100
@@ -256,10 +260,12 @@ def render_frame(snapshot: dict, summary: dict, path, *, vmax: float, zoom=None,
 
 def render_run(run_dir, *, zoom=None, fps: float = 10, width: int = 960,
                height: int | None = None, vmax: float | None = None, every: int = 1,
-               gif: bool = True, t_range=None, name: str = "frames") -> dict:
+               gif: bool = True, t_range=None, name: str = "frames",
+               workers: int | None = None) -> dict:
     """Render every ``every``-th snapshot of a run directory (those with t in ``t_range``, if
     given) to ``<name>/NNNNN.png`` and (``gif``) a GIF, ``animation.gif`` for the default
-    name and ``<name>.gif`` otherwise, on one fixed |u| colour scale (module doc)."""
+    name and ``<name>.gif`` otherwise, on one fixed |u| colour scale (module doc); the frames
+    are drawn on ``workers`` processes (default one per core; ``workers.map_blocks``)."""
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     entries = RunDir(run_dir).snapshot_entries(summary)
@@ -270,42 +276,50 @@ def render_run(run_dir, *, zoom=None, fps: float = 10, width: int = 960,
         raise FileNotFoundError(f"{run_dir} has no snapshots to render")
     if vmax is None:
         vmax = auto_vmax([e["path"] for e in entries])
-    vmax = float(vmax)
-    renderer = FrameRenderer(summary, vmax=vmax, zoom=zoom, width=width, height=height)
-    frames, titles, times, images = [], [], [], []
-    for e in entries:
-        info = renderer.draw(load_snapshot(e["path"]), run_dir / name / f"{e['index']:05d}.png")
-        frames.append(info["path"])
-        titles.append(info["title"])
-        times.append(info["t"])
-        if gif:
-            images.append(info["image"])
+    layout = dict(summary=summary, vmax=float(vmax), zoom=zoom, width=width, height=height)
+    renderer = FrameRenderer(**layout)  # here for the frames' size and axes, as every block's
+    drawn = map_blocks(partial(_draw_block, layout=layout, out_dir=run_dir / name, gif=gif),
+                       entries, workers)
     gif_path = None
     if gif:
         gif_path = run_dir / ("animation.gif" if name == "frames" else f"{name}.gif")
-        _save_gif(images, gif_path, fps)
-    return {"frames": frames, "gif": gif_path, "vmax": vmax, "times": times,
-            "indices": [e["index"] for e in entries], "titles": titles,
-            "size": renderer.size, "window": renderer.window, "axes_px": renderer.axes_px}
+        _save_gif([d["gif_frame"] for d in drawn], gif_path, fps)
+    return {"frames": [d["path"] for d in drawn], "gif": gif_path, "vmax": float(vmax),
+            "times": [d["t"] for d in drawn], "indices": [e["index"] for e in entries],
+            "titles": [d["title"] for d in drawn], "size": renderer.size,
+            "window": renderer.window, "axes_px": renderer.axes_px}
 
 
-def _save_gif(images, gif_path, fps: float):
-    import imageio.v3 as iio
+def _draw_block(entries, *, layout, out_dir, gif) -> list[dict]:
+    """The frames of a block of snapshot entries (one renderer for the block); with ``gif``
+    each frame also in the GIF's 256-colour form (what the GIF writer would make of it)."""
+    renderer = FrameRenderer(**layout)
+    out = []
+    for e in entries:
+        info = renderer.draw(load_snapshot(e["path"]), out_dir / f"{e['index']:05d}.png")
+        out.append({"path": info["path"], "t": info["t"], "title": info["title"],
+                    "gif_frame": _gif_frame(info["image"]) if gif else None})
+    return out
 
-    if not images:
+
+def _gif_frame(image: np.ndarray) -> Image.Image:
+    """An RGB frame as the GIF stores it: 256 colours, its own adaptive palette."""
+    return Image.fromarray(image).convert("P", palette=Image.Palette.ADAPTIVE)
+
+
+def _save_gif(frames, gif_path, fps: float):
+    """An endlessly looping GIF of 256-colour frames (``_gif_frame``) at ``fps``."""
+    if not frames:
         raise ValueError("no frames for the GIF")
     gif_path = Path(gif_path)
     gif_path.parent.mkdir(parents=True, exist_ok=True)
     duration = max(20, int(round(1000.0 / float(fps))))  # ms; GIF stores centiseconds
-    iio.imwrite(gif_path, np.stack(images), extension=".gif", duration=duration, loop=0)
+    frames[0].save(gif_path, format="GIF", save_all=True, append_images=frames[1:],
+                   duration=duration, loop=0)
     return gif_path
 
 
 def make_gif(frame_paths, gif_path, fps: float = 10):
     """An endlessly looping GIF of the PNG frames (all the same size) at ``fps``."""
-    import imageio.v3 as iio
-
-    images = [np.asarray(iio.imread(p))[..., :3] for p in frame_paths]
-    return _save_gif(images, gif_path, fps)
-
-
+    frames = [_gif_frame(np.asarray(Image.open(p).convert("RGB"))) for p in frame_paths]
+    return _save_gif(frames, gif_path, fps)

@@ -61,12 +61,14 @@ import os
 import shutil
 import tempfile
 import xml.etree.ElementTree as ET
+from functools import partial
 from pathlib import Path
 
 import meshio
 import numpy as np
 
 from ..rundir import atomic_write, load_snapshot, load_summary
+from ..workers import map_blocks
 
 VTK_DIR = "vtk"
 PVD_NAME = "particles.pvd"
@@ -158,6 +160,18 @@ def _up_to_date(target: Path, source: Path) -> bool:
         return False
 
 
+def _vtu_block(entries, *, run_dir: Path) -> list[Path]:
+    """The .vtu of each snapshot entry of a block, written where it is missing or older."""
+    paths = []
+    for entry in entries:
+        npz = run_dir / entry["file"]
+        target = vtu_path(run_dir, entry["index"])
+        if not _up_to_date(target, npz):
+            write_snapshot_vtu(load_snapshot(npz), target)
+        paths.append(target)
+    return paths
+
+
 def _pvd_bytes(datasets: list[tuple[float, str]]) -> bytes:
     root = ET.Element("VTKFile", type="Collection", version="0.1", byte_order="LittleEndian")
     collection = ET.SubElement(root, "Collection")
@@ -168,24 +182,19 @@ def _pvd_bytes(datasets: list[tuple[float, str]]) -> bytes:
     return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
 
 
-def write_vtk(run_dir, snapshots=None) -> list[Path]:
+def write_vtk(run_dir, snapshots=None, workers: int | None = None) -> list[Path]:
     """Write ``vtk/NNNNN.vtu`` for the run's snapshots and the ``vtk/particles.pvd`` series.
 
     snapshots: None for all snapshots in ``summary.json``, else snapshot indices (an int or
     an iterable of ints). A ``.vtu`` not older than its ``.npz`` is kept as it is. Returns
-    the ``.vtu`` paths of the selected snapshots, in summary order.
+    the ``.vtu`` paths of the selected snapshots, in summary order. The files are written on
+    ``workers`` processes (default one per core).
     """
     run_dir = Path(run_dir)
     entries = load_summary(run_dir).get("snapshots", [])
-    out_dir = run_dir / VTK_DIR
-    out_dir.mkdir(exist_ok=True)
-    paths = []
-    for entry in _selected(entries, snapshots):
-        npz = run_dir / entry["file"]
-        target = vtu_path(run_dir, entry["index"])
-        if not _up_to_date(target, npz):
-            write_snapshot_vtu(load_snapshot(npz), target)
-        paths.append(target)
+    (run_dir / VTK_DIR).mkdir(exist_ok=True)
+    paths = map_blocks(partial(_vtu_block, run_dir=run_dir), _selected(entries, snapshots),
+                       workers)
     datasets = [(e["t"], vtu_path(run_dir, e["index"]).name) for e in entries
                 if vtu_path(run_dir, e["index"]).exists()]
     text = _pvd_bytes(datasets)

@@ -191,7 +191,7 @@ def breaker_figures(run_dir) -> list[Path]:
     return [run_dir / "profiles.png", run_dir / "vectors.png"]
 
 
-def surf_zone_frames(run_dir, fps: float = 20) -> dict | None:
+def surf_zone_frames(run_dir, fps: float = 20, workers: int | None = None) -> dict | None:
     """Frames and a GIF zoomed on the surf zone (``surf/NNNNN.png``, ``surf.gif``): from one
     local wavelength seaward of the break point to beyond the run-up limit, from 1.5 T before
     breaking to the end, on one fixed |u| scale, and ``surf_strip.png``, the frames of the
@@ -211,7 +211,7 @@ def surf_zone_frames(run_dir, fps: float = 20) -> dict | None:
     x1 = max(runup.get("x") or 0.0, b["x_b"]) + 0.5 * H0 / float(summary["beach"]["slope"])
     zoom = (x0, x1, swl - 2.5 * H0, swl + 2.5 * H0)
     info = render_run(run_dir, zoom=zoom, fps=fps, t_range=(b["t_b"] - 1.5 * T, np.inf),
-                      name="surf")
+                      name="surf", workers=workers)
     info["strip"] = breaker_strip(info, strip_times(breaker, b["t_b"], T),
                                   run_dir / "surf_strip.png")
     return info
