@@ -264,7 +264,7 @@ def test_analyze_plunging_run(runs):
 def test_analysis_is_the_same_on_two_workers(runs, monkeypatch, tmp_path):
     """The surface profiles are read on worker processes in blocks of snapshots; the plunging
     run analysed on two workers (one snapshot a worker at least) gives the one-process
-    breaker block exactly (each snapshot is computed alike; only where differs)."""
+    breaker block exactly (each snapshot's computation is the same; only its process is not)."""
     import shutil
 
     from taichi_sph import workers
