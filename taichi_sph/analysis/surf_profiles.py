@@ -139,8 +139,7 @@ def surface_profiles(run_dir, summary=None, *, gap_min=None, overturning=True, w
     x_lo = max(toe - L, x_pad) if (toe is not None and L) else x_pad
     x_lo = min(x_lo, x_shore - dx)
     xs = x_lo + dx * np.arange(int(math.floor((x_shore - x_lo) / dx + 1e-9)) + 1)
-    bed = lambda x: np.interp(x, bx, by)  # noqa: E731
-    depth = swl - bed(xs)
+    depth = swl - np.interp(xs, bx, by)
     H_ref = max(float(wave.get("H0") or 0.0), float(wave.get("H") or 0.0), 4 * dx)
     m = float(beach["slope"]) if beach else 0.0
     x_hi = min(x_shore + (H_ref / m if m > 0 else 0.0), float(bx[-1]))

@@ -204,17 +204,19 @@ class Recorder:
         s = self.solver
         ps = s.ps
         x = ps.x.to_numpy()[:ps.n_fluid]  # (any order will do)
+        X, U, _ = (float(v) for v in self.motion.kinematics(t)) if self.paddle else (0, 0, 0)
+        n = len(self.gauge_x)  # the gauges, then (absorbing) the surface in front of the paddle
+        columns = [*self.gauge_x, *([X + self.motion.ahead] if self.absorbing else [])]
+        eta = free_surface(x, s.dx, columns, h=s.h) - self.swl if columns else None
         if self.gauges:
-            self.gauges.write(t, free_surface(x, s.dx, self.gauge_x, h=s.h) - self.swl)
+            self.gauges.write(t, eta[:n])
         if not self.paddle:
             return
-        X, U, _ = (float(v) for v in self.motion.kinematics(t))
         row = [X, U, wall_force(x, ps.p.to_numpy()[:ps.n_fluid], s.dx, s.h, X)]
-        if self.absorbing:  # the surface in front of the paddle, and what it makes of it
-            eta = float(free_surface(x, s.dx, [X + self.motion.ahead], h=s.h)[0] - self.swl)
-            self.motion.feedback(t, eta)
+        if self.absorbing:  # what the paddle makes of the surface in front of it
+            self.motion.feedback(t, float(eta[n]))
             if self.eta_columns:
-                row += [eta, self.motion.eta_R]
+                row += [float(eta[n]), self.motion.eta_R]
         self.paddle.write(t, row)
 
 
