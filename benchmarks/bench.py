@@ -104,6 +104,7 @@ def ours_worker(argv: list[str]) -> dict:
     import numpy as np
 
     from taichi_sph.case.loading import load_case
+    from taichi_sph.run.awake import cores_awake, spinners_for
     from taichi_sph.run.backend import init_taichi
 
     base = load_case(CASE)
@@ -132,11 +133,12 @@ def ours_worker(argv: list[str]) -> dict:
     if a.profile:
         ti.profiler.clear_kernel_profiler_info()
     t0 = solver.t
-    tic = time.perf_counter()
-    for _ in range(a.steps):
-        solver.step()
-    ti.sync()
-    wall = time.perf_counter() - tic
+    with cores_awake(spinners_for(a.threads, arch)):  # as taichi-sph run steps (awake.py)
+        tic = time.perf_counter()
+        for _ in range(a.steps):
+            solver.step()
+        ti.sync()
+        wall = time.perf_counter() - tic
     profile = kernel_split(wall) if a.profile else None  # before to_numpy launches more
 
     nf = solver.ps.n_fluid

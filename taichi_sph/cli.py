@@ -47,7 +47,8 @@ def cmd_run(args):
     out = Path(args.out) if args.out else default_out(cfg)
     arch = init_taichi(args.arch, args.threads, cfg["numerics"]["precision"])
     print_preflight(cfg, arch=arch, measure=False)
-    summary = run_case(cfg, out, resume=args.resume, progress=False if args.quiet else None)
+    summary = run_case(cfg, out, resume=args.resume, progress=False if args.quiet else None,
+                       spin_wait=not args.no_spin_wait)
     post_process(out, render=not args.no_render, analyze=summary["status"] == "completed",
                  workers=args.threads)
     print(f"{summary['status']}: {summary['steps']} steps to t = {summary['t']:.3f} s in "
@@ -121,6 +122,9 @@ def build_parser():
     p.add_argument("--no-render", action="store_true", help="skip frames and GIF")
     p.add_argument("--resume", action="store_true", help="continue from the last checkpoint")
     p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--no-spin-wait", action="store_true",
+                   help="let idle cores sleep between kernel launches (less power, slower "
+                        "on 2+ CPU threads; docs/performance.md)")
     p.set_defaults(func=cmd_run)
     p = sub.add_parser("info", help="pre-flight report of a case")
     _case_args(p)

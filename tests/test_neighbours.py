@@ -45,6 +45,36 @@ def _search(ti, boundary_particles: bool):
     return xs, h, n_fluid, count.to_numpy(), index_sum.to_numpy(), order1, grid
 
 
+def _strip_pairs(ti, grid):
+    """The symmetric pass's walk (for_pairs_in_strip over every strip): for each particle
+    the pairs it was in, the index sum of its partners, and the first and last strip whose
+    pairs touched it."""
+    n = grid.ps.n
+    count, index_sum = ti.field(ti.i32, n), ti.field(ti.i64, n)
+    first, last = ti.field(ti.i32, n), ti.field(ti.i32, n)
+    k_now = ti.field(ti.i32, ())
+
+    @ti.func
+    def visit(i, j, r_ij, r2):
+        for a, b in ti.static(((i, j), (j, i))):
+            count[a] += 1
+            index_sum[a] += b
+            first[a] = ti.min(first[a], k_now[None])
+            last[a] = ti.max(last[a], k_now[None])
+
+    @ti.kernel
+    def walk():
+        for a in range(n):
+            first[a], last[a] = 1 << 30, -1
+        ti.loop_config(serialize=True)
+        for k in range(grid.n_strips()):
+            k_now[None] = k
+            grid.for_pairs_in_strip(k, visit)
+
+    walk()
+    return count.to_numpy(), index_sum.to_numpy(), first.to_numpy(), last.to_numpy()
+
+
 def _brute_force(xs, h, n_fluid, candidates):
     """Neighbour count and index sum of each fluid particle among ``candidates`` (a mask of
     the particles), by an O(N^2) search, and the fluid particles that no pair at the f32
@@ -101,3 +131,19 @@ def test_grid_without_boundary_particles(taichi_cpu):
     np.testing.assert_array_equal(index_sum[ok], near_sum[ok])
     with_boundary, _, _ = _brute_force(xs, h, n_fluid, np.ones(len(xs), bool))
     assert (with_boundary > near_count).sum() > 100  # the boundary particles were in reach
+
+
+def test_strips_find_each_pair_once(searched, taichi_cpu):
+    """The symmetric pass's walk through the strips finds every pair within 2h exactly once:
+    each fluid particle is in as many pairs, with the same partners (index sum), as the
+    brute-force search finds neighbours. And the pairs that touch a particle all come from
+    one strip or two neighbouring ones, so strips of the same parity, which run at the same
+    time, never share a particle. Exact: sets and integers."""
+    xs, h, n_fluid, _, _, _, grid = searched
+    count, index_sum, first, last = _strip_pairs(taichi_cpu, grid)
+    near_count, near_sum, ok = _brute_force(xs, h, n_fluid, np.ones(len(xs), bool))
+    np.testing.assert_array_equal(count[:n_fluid][ok], near_count[ok])
+    np.testing.assert_array_equal(index_sum[:n_fluid][ok], near_sum[ok])
+    touched = count[:len(xs)] > 0
+    assert touched.sum() > 0.95 * len(xs)
+    assert np.all(last[:len(xs)][touched] - first[:len(xs)][touched] <= 1)

@@ -71,6 +71,11 @@ def check_physics(cfg: dict) -> None:
     if num["integrator"] == "leapfrog" and num["gradient_correction"] != "none":
         raise CaseError("field 'numerics.gradient_correction' = 'kgc': needs numerics.integrator "
                         "= 'symplectic_euler' (its matrices come from a pass before momentum)")
+    if num["pair_pass"] == "symmetric" and (num["shifting"] != "none"
+                                            or num["gradient_correction"] != "none"):
+        raise CaseError("field 'numerics.pair_pass' = 'symmetric': needs numerics.shifting = "
+                        "'none' and numerics.gradient_correction = 'none' (their sums are "
+                        "gathered)")
     if depth / dx < 8:
         _fail("numerics.dx", dx, f"too coarse: needs at least 8 particles over the water "
               f"depth, dx <= {depth / 8:g} m")

@@ -91,6 +91,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "integrator": Key(str, "symplectic_euler", "time integrator: symplectic Euler in two "
                           "neighbour passes, or drift-kick-drift leapfrog in one",
                           choices=("symplectic_euler", "leapfrog")),
+        "pair_pass": Key(str, "auto", "how the neighbour passes visit the pairs: each once "
+                         "for both partners ('symmetric', in strips of the grid), or from "
+                         "each side ('gather'); 'auto': symmetric on the CPU backend unless "
+                         "shifting or gradient correction needs the gather",
+                         choices=("auto", "symmetric", "gather")),
         "cfl": Key(float, 0.2, "Courant number of the time-step rule", lo=0.01, hi=0.5),
         "precision": Key(str, "f32", "floating-point precision of the particle fields",
                          choices=("f32", "f64")),

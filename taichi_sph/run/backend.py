@@ -7,6 +7,7 @@ import os
 
 ARCHES = ("cpu", "gpu", "cuda", "vulkan")
 _started: str | None = None  # the arch this process's Taichi runs on, once started
+_threads: int | None = None  # the CPU threads it was started with (None: every core)
 
 
 class BackendError(RuntimeError):
@@ -16,9 +17,14 @@ class BackendError(RuntimeError):
 def init_taichi(arch: str = "cpu", threads: int | None = None, precision: str = "f32",
                 quiet: bool = True) -> str:
     """ti.init on the chosen arch; returns the name of the arch Taichi runs on."""
-    global _started
-    _started = _init(arch, threads, precision, quiet)
+    global _started, _threads
+    _started, _threads = _init(arch, threads, precision, quiet), threads
     return _started
+
+
+def started() -> tuple[str | None, int | None]:
+    """The arch this process's Taichi runs on and the CPU threads it was started with."""
+    return _started, _threads
 
 
 def ensure_taichi(arch: str = "cpu", threads: int | None = None,

@@ -40,7 +40,7 @@ def health(solver, t: float) -> str | None:
         i = int(np.flatnonzero(lost)[0])
         return (f"{int(lost.sum())} fluid particle(s) left the domain by t = {t:.4f} s "
                 f"(particle {i} at x = {x[i].round(4).tolist()})")
-    most = solver.most_neighbours[None]
+    most = solver.most_neighbours()
     limit = int(CLUMPING * math.pi * (2.0 * solver.h / solver.dx) ** 2)  # 64 at h = 1.3 dx
     if most > limit:
         return (f"a fluid particle had {most} neighbours (at most {limit} are healthy at "

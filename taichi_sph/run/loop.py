@@ -20,6 +20,8 @@ from ..case.loading import validate
 from ..case.schema import CaseError
 from ..case.wave import wave_info, wavemaker
 from ..rundir import GaugeWriter, RunDir
+from .awake import cores_awake, spinners_for
+from .backend import started
 from .checkpoint import StopFlag, restore, write_checkpoint
 from .health import HEALTH_EVERY, health, lost_particles
 from .progress import Progress
@@ -42,9 +44,10 @@ def _check_same_case(stored: dict, cfg: dict, where: str = ""):
 
 
 def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | None = None,
-             stop_after_steps: int | None = None) -> dict:
+             stop_after_steps: int | None = None, spin_wait: bool = True) -> dict:
     """Run a validated case into run directory ``out``; return its summary. The analysis,
-    pictures and report that follow a run are ``taichi_sph.postprocess``'s."""
+    pictures and report that follow a run are ``taichi_sph.postprocess``'s. ``spin_wait``:
+    keep the CPU backend's other cores awake while stepping (awake.py)."""
     from ..sph.solver import Solver
 
     rd = RunDir(out)
@@ -78,7 +81,8 @@ def run_case(cfg: dict, out: Path, *, resume: bool = False, progress: bool | Non
     bar = Progress(c["t_end"], solver.t, enabled=progress)
     status, message = "completed", None
     start_steps = solver.steps
-    with StopFlag() as stop:
+    arch, threads = started()
+    with StopFlag() as stop, cores_awake(spinners_for(threads, arch) if spin_wait else 0):
         while True:
             t_snap = snapshot_time(counters["snapshot"])
             if solver.t >= t_snap - 1e-9 * every_snap:

@@ -17,6 +17,15 @@ cells around a particle, 42 candidates on the initial lattice for its 21 neighbo
 are consecutive in ``order``: a search reads five contiguous ranges. The fluid particles
 themselves are put in cell order every ``REORDER_EVERY`` steps (``sort_fluid``), so that
 neighbours are also neighbours in memory as the flow mixes.
+
+Two ways through the pairs. ``for_neighbours`` gathers: each fluid particle visits all its
+neighbours, so every pair is found and evaluated twice, once from each side.
+``for_pairs_in_strip`` finds each pair once (symmetric_pass.py): the grid's columns are cut
+into strips ``STRIP_COLUMNS`` wide, and a strip's pairs are those whose first particle lies
+in it and whose second lies after it in the same cell, in the two cells above it, or in the
+two columns to its right. A strip's pairs touch only its own columns and the two beyond, so the
+strips of one parity (every second strip) share no particle and run in parallel without
+atomics, and each particle's sums are added up in the same order whatever the thread count.
 """
 
 import taichi as ti
@@ -25,6 +34,7 @@ from .kinds import Kind
 
 REORDER_EVERY = 20  # steps between reorderings of the fluid particles by cell
 CELLS_PER_SUPPORT = 2  # cells across the kernel support 2h: a search visits (2 C + 1)^2 cells
+STRIP_COLUMNS = CELLS_PER_SUPPORT  # the narrowest strip whose pairs miss the next strip but one
 
 
 @ti.data_oriented
@@ -135,3 +145,48 @@ class NeighbourGrid:
                     n += 1
                     task(i, self.order[k], r_ij, r2, acc)
         return n
+
+    @ti.func
+    def n_strips(self):
+        """Strips of STRIP_COLUMNS columns across the grid (after a build)."""
+        return (self.nx[None] + STRIP_COLUMNS - 1) // STRIP_COLUMNS
+
+    @ti.func
+    def for_pairs_in_strip(self, k, task: ti.template()):
+        """Call task(i, j, r_ij, r2) once for every pair within 2h whose first particle i lies
+        in column strip k (module docstring): j after i in its cell, in the C cells above
+        it, or in the C columns to its right (rows C below to C above). The 1 + C + (2C + 1)
+        ranges of candidates are taken in a loop, not unrolled, so that the task is compiled
+        once."""
+        C = ti.static(CELLS_PER_SUPPORT)
+        nx = self.nx[None]
+        ny = self.n_cells[None] // nx
+        for cx in range(k * STRIP_COLUMNS, ti.min((k + 1) * STRIP_COLUMNS, nx)):
+            right = ti.min(cx + C, nx - 1)  # the last column to the right that exists
+            for cy in range(ny):
+                cell = self.cell_index(cx, cy)
+                for a in range(self.start[cell], self.start[cell + 1]):
+                    for r in range(1 + C + 2 * C + 1):
+                        b0, b1 = a + 1, self.start[cell + 1]  # r = 0: the rest of the cell
+                        if 1 <= r <= C:  # the cell r rows above
+                            b0, b1 = 0, 0
+                            if cy + r < ny:
+                                above = self.cell_index(cx, cy + r)
+                                b0, b1 = self.start[above], self.start[above + 1]
+                        elif r > C:  # row dy of the columns to the right
+                            dy = r - 2 * C - 1
+                            b0, b1 = 0, 0
+                            if 0 <= cy + dy < ny and cx < right:
+                                row = self.cell_index(cx + 1, cy + dy)
+                                b0, b1 = self.start[row], self.start[row + right - cx]
+                        self._pairs_in(a, b0, b1, task)
+
+    @ti.func
+    def _pairs_in(self, a, b0, b1, task: ti.template()):
+        """task for the pairs of entry a of ``order`` with entries b0 to b1 - 1 within 2h."""
+        x_a = self.x_sorted[a]
+        for b in range(b0, b1):
+            r_ij = x_a - self.x_sorted[b]
+            r2 = r_ij.norm_sqr()
+            if 0.0 < r2 < self.support**2:
+                task(self.order[a], self.order[b], r_ij, r2)

@@ -40,6 +40,8 @@ class Particles:
         self.x_rest = ti.field(vec, max(n_boundary, 1))  # boundary particles at t = 0
         self.drho = ti.field(real, nf)         # d rho / dt (eq. 6)
         self.a = ti.field(vec, nf)             # d u / dt (eq. 7)
+        self.n_neighbours = ti.field(ti.i32, nf)  # neighbours in the last pass (health.py)
+        self.mu = ti.field(real, nf)           # max_j |u_ij . r_ij| / (r^2 + phi^2), symmetric pass
         self.u_xsph = ti.field(vec, nf)        # XSPH velocity correction
         self.grad_C = ti.field(vec, nf)        # concentration gradient (shifting.py)
         self.div_r = ti.field(real, nf)        # divergence of position (shifting.py)

@@ -18,6 +18,12 @@ neighbour pass at the half step, drift-kick-drift:
     predict:   x* = x + dt/2 (u + XSPH); u*, rho* = u, rho + dt/2 x the last evaluation's rates
     walls, neighbours at t + dt/2, then one pass: d rho/dt, XSPH and du/dt at the state *
     correct:   u <- u + dt du/dt, rho <- rho + dt d rho/dt, x <- x* + dt/2 (u + XSPH)
+
+The neighbour passes come in two forms (``numerics.pair_pass``, docs/performance.md): those
+here gather, each fluid particle summing over all its neighbours, so every pair is evaluated
+from both sides; those of symmetric_pass.py (the CPU default) find each pair once, in strips
+of the grid (neighbours.py), and give both partners their shares from one evaluation. The
+same sums, in another order.
 """
 
 import math
@@ -44,6 +50,7 @@ from .shifting import (
     shift,
     smallest_eigenvalue,
 )
+from .symmetric_pass import SymmetricPass
 from .viscosity import PHI2_OVER_H2, artificial_viscosity, laminar_viscosity
 from .xsph import xsph
 
@@ -55,7 +62,7 @@ tait_pressure = ti.func(eos.pressure)
 
 
 @ti.data_oriented
-class Solver:
+class Solver(SymmetricPass):
     def __init__(self, setup: "Setup", cfg: dict, motion=None, g: float = 9.81):
         num, bnd = cfg["numerics"], cfg["boundary"]
         real = ti.f32 if num["precision"] == "f32" else ti.f64
@@ -79,6 +86,10 @@ class Solver:
         self.kgc = num["gradient_correction"] == "kgc"
         self.moments = self.kgc or self.shifting == "delta_plus"  # A_i is summed
         self.leapfrog = num["integrator"] == "leapfrog"
+        cpu = ti.lang.impl.current_cfg().arch in (ti.x64, ti.arm64)
+        self.symmetric = self.shifting == "none" and not self.kgc and (
+            num["pair_pass"] == "symmetric" or (num["pair_pass"] == "auto" and cpu))
+        self.strip_threads = ti.lang.impl.current_cfg().cpu_max_num_threads if cpu else 1
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]
@@ -101,7 +112,6 @@ class Solver:
                                   boundary_particles=not self.lj_line)
         self.a_max = ti.field(real, ())   # max |du/dt| over the fluid, for the time step
         self.mu_max = ti.field(real, ())  # max_ij |u_ij . r_ij| / (r^2 + phi^2)
-        self.most_neighbours = ti.field(ti.i32, ())  # most neighbours any particle had
         self.t, self.steps = 0.0, 0
         self.dt = self.cfl * self.h / self.c0
         rho = self.hydrostatic_density(setup.fluid_pos)
@@ -117,6 +127,10 @@ class Solver:
         """Density that holds still water at rest: p = rho0 g (surface - y), eq. 8 inverted."""
         p = self.rho0 * self.g * (self.setup.surface_level - pos[:, 1])
         return eos.density(p, self.rho0, self.B)
+
+    def most_neighbours(self) -> int:
+        """The most neighbours any fluid particle had in the last neighbour pass."""
+        return int(self.ps.n_neighbours.to_numpy().max())
 
     def _paddle(self, t: float) -> tuple[float, float, float]:
         """Paddle displacement, velocity and acceleration at t (zeros without a paddle)."""
@@ -225,14 +239,19 @@ class Solver:
     # --- kernels, one per substep ---------------------------------------------------------
 
     @ti.func
-    def _sums(self, i):
-        """The sums a neighbour pass accumulates for fluid particle i (gravity in du/dt)."""
+    def _sums(self, i, a0):
+        """The sums a neighbour pass accumulates for fluid particle i, du/dt from a0 (gravity,
+        or zero for one pair's share)."""
         return ti.Struct(drho=0.0, xsph=ti.Vector([0.0, 0.0]), grad_C=ti.Vector([0.0, 0.0]),
                          div_r=0.0, grad_u=ti.Matrix.zero(float, 2, 2),
                          grad_rho=ti.Vector([0.0, 0.0]), towards_surface=ti.Vector([0.0, 0.0]),
                          A=ti.Matrix.zero(float, 2, 2),
-                         a=ti.Vector([0.0, -self.g]), mu=0.0,
+                         a=a0, mu=0.0,
                          L=self.ps.L[i] if ti.static(self.kgc) else ti.Matrix.zero(float, 2, 2))
+
+    @ti.func
+    def _gravity(self):
+        return ti.Vector([0.0, -self.g])
 
     @ti.func
     def _wall_line_force(self, i):
@@ -258,7 +277,7 @@ class Solver:
             self.ps.grad_u[i], self.ps.grad_rho[i] = acc.grad_u, acc.grad_rho
         if ti.static(self.kgc):
             self.ps.L[i] = correction_matrix(acc.A)
-        ti.atomic_max(self.most_neighbours[None], n)  # a per-thread reduction (0-D field)
+        self.ps.n_neighbours[i] = n  # a store: an i32 atomic_max here serialised the threads
 
     @ti.func
     def _store_momentum(self, i, acc):
@@ -269,9 +288,8 @@ class Solver:
 
     @ti.kernel
     def _continuity(self):
-        self.most_neighbours[None] = 0
         for i in range(self.ps.n_fluid):
-            acc = self._sums(i)
+            acc = self._sums(i, self._gravity())
             n = self.grid.for_neighbours(i, self._continuity_pair, acc)
             self._store_continuity(i, acc, n)
 
@@ -279,7 +297,7 @@ class Solver:
     def _find_surface(self):
         """The delta-plus shift's surface flags (shifting.py) of the state as it is."""
         for i in range(self.ps.n_fluid):
-            acc = self._sums(i)
+            acc = self._sums(i, self._gravity())
             self.grid.for_neighbours(i, self._continuity_pair, acc)  # its sums, A among them
             self.ps.on_surface[i] = smallest_eigenvalue(acc.A) < LAMBDA_SURFACE
 
@@ -308,18 +326,17 @@ class Solver:
         self.a_max[None] = 0.0
         self.mu_max[None] = 0.0
         for i in range(self.ps.n_fluid):
-            acc = self._sums(i)
+            acc = self._sums(i, self._gravity())
             self.grid.for_neighbours(i, self._momentum_pair, acc)
             self._store_momentum(i, acc)
 
     @ti.kernel
     def _rates(self):
         """The leapfrog integrator's one pass: continuity, XSPH and momentum together."""
-        self.most_neighbours[None] = 0
         self.a_max[None] = 0.0
         self.mu_max[None] = 0.0
         for i in range(self.ps.n_fluid):
-            acc = self._sums(i)
+            acc = self._sums(i, self._gravity())
             n = self.grid.for_neighbours(i, self._rates_pair, acc)
             self._store_continuity(i, acc, n)
             self._store_momentum(i, acc)
@@ -412,15 +429,23 @@ class Solver:
             self._predict(0.5 * dt, X)
             self.walls.place_ghosts(U, A)
             self.grid.build()
-            self._rates()
+            if self.symmetric:
+                self._rates_symmetric()
+            else:
+                self._rates()
             self.dt = self._correct(dt)
         else:
             X, U, A = self._paddle(self.t)
             self.walls.make_ghosts(X, U, A)  # 1. walls
             self.grid.build()  # 2. neighbours
-            self._continuity()  # 3. continuity
-            self._update_density(dt, A)  # 4. density
-            self._momentum()  # 5. momentum
+            if self.symmetric:  # 3. continuity, 4. density, 5. momentum
+                self._continuity_symmetric()
+                self._update_density(dt, A)
+                self._momentum_symmetric()
+            else:
+                self._continuity()
+                self._update_density(dt, A)
+                self._momentum()
             self.dt = self._update_motion(dt)  # 6. motion, 7. time step
         self.t += dt
         self.steps += 1
