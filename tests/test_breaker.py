@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from taichi_sph.analysis.breaking import analyze_breaking
+from taichi_sph.analysis.breaking import analyze_breaking, wave_windows
 from taichi_sph.analysis.overturning import detect_overturning, wet_intervals
 from taichi_sph.analysis.surface import column_fraction, fluid_fraction, fluid_fraction_at
 from taichi_sph.case.geometry import lattice
@@ -256,6 +256,11 @@ def test_analyze_plunging_run(runs):
     L0 = deep_water_wavelength(T)
     assert br["xi0"] == pytest.approx(M / math.sqrt(0.07 / L0))
     assert br["type_predicted"] == "spilling"  # xi0 = 0.378 < 0.5
+    waves = br["incipient_waves"]  # one jet, one wave: its break point is the incipient one
+    assert waves["n"] == 1
+    assert waves["per_wave"][0] == {k: inc[k] for k in waves["per_wave"][0]}
+    assert waves["mean"]["gamma_b"] == inc["gamma_b"] and waves["std"]["gamma_b"] == 0.0
+    assert waves["median"]["omega_b"] == inc["omega_b"]
     # the result is in summary.json
     saved = json.loads((path / "summary.json").read_text())["breaker"]
     assert saved["incipient"]["x_b"] == inc["x_b"] and saved["figures_use"] == "incipient"
@@ -374,3 +379,21 @@ def test_overturn_must_hang_from_a_crest():
             "overturn": [{"regions": [region]}, {"regions": [region]}]}
     events = _overturn_events(prof, np.full(len(xs), 6.0), 7.1, T, DX)
     assert [e[0] for e in events] == [0]
+
+
+def test_wave_windows_find_each_waves_first_overturn():
+    """A regular train breaks once a period: overturn events of four waves of period T = 0.8 s
+    that break 0.05 s early or late (the jitter a break point has) and stay overturned for
+    0.35 s, snapshots every 0.025 s, and one wave with no overturn at all: one window per
+    wave that overturned, its first event that wave's incipient break, nothing for the one
+    that did not. Exact: integer bookkeeping."""
+    T, dt = 0.8, 0.025
+    starts = [8.0, 8.85, 9.57, 11.2 - 0.04]  # the wave at 10.4 s does not overturn
+    times, first = [], []
+    for t0 in starts:
+        first.append(len(times))
+        times += [t0 + dt * k for k in range(15)]  # 0.35 s of overturn
+    windows = wave_windows(times, T)
+    assert [w[0] for w in windows] == first
+    assert sum(len(w) for w in windows) == len(times)
+    assert wave_windows([], T) == []

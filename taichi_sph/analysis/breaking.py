@@ -64,6 +64,16 @@ Observed breaker type
   front face steeper than steep_face_deg, or the max-height break point.
 * ``none``: none of these; all break-point values are null.
 
+Wave by wave (``incipient_waves``): each developed wave of a regular train breaks once, about
+T after the one before, at about the same place. The developed overturn events are cut into
+windows one period long centred on the first one's time plus multiples of T; the first
+overturn of each window is that wave's incipient break point, with the same definitions as
+``incipient`` (which is the first wave's). Their median (with mean and standard deviation)
+over the waves are the indices of the wave train, the median because a wave now and then
+first overturns far up the slope, in the backwash of the one before: one wave's indices move
+with round-off by about +-15 % in gamma_b at dx = 0.01 m (docs/waves.md "What round-off does
+to a breaker"). ``gamma_b_weggel`` is Weggel's value at the median H_b.
+
 After the touchdown (``evidence``): the **splash-up**, the highest the water surface rises
 within half a local wavelength of the touchdown point during the half period after it, and a
 **second jet** (the paper's case 2), the first overturn that appears after the touchdown,
@@ -191,6 +201,40 @@ def _overturn_events(prof, t_dev, t_end, T, dx):
     return events
 
 
+def wave_windows(t_events, T):
+    """Indices of the events of each wave: events (times t_events, sorted) go to the window of
+    one period T centred on t_events[0] + k T that holds them; a list per window with events,
+    in time order."""
+    t = np.asarray(t_events, float)
+    if len(t) == 0:
+        return []
+    k = np.floor((t - t[0]) / T + 0.5).astype(int)
+    return [list(np.flatnonzero(k == w)) for w in np.unique(k)]
+
+
+def _per_wave(prof, dev_events, H0, L0, T, m):
+    """The incipient break point of every developed wave and their mean and spread (module
+    docstring)."""
+    xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
+    ordered = sorted(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
+    waves = []
+    for members in wave_windows([ts[e[0]] for e in ordered], T):
+        n, r, ic, it, _ = ordered[members[0]]
+        d = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
+                        float(depth[ic]), H0, L0, T, m)
+        waves.append({k: d[k] for k in ("t_b", "x_b", "H_b", "h_b", "gamma_b", "omega_b")})
+    out = {"n": len(waves), "per_wave": waves, "mean": None, "std": None, "median": None}
+    if waves:
+        keys = ("x_b", "H_b", "h_b", "gamma_b", "omega_b")
+        vals = {k: np.array([w[k] for w in waves if w[k] is not None], float) for k in keys}
+        for stat, f in (("mean", np.mean), ("std", np.std), ("median", np.median)):
+            out[stat] = {k: float(f(v)) for k, v in vals.items() if len(v)}
+        H_b = out["median"].get("H_b")
+        out["gamma_b_weggel"] = (weggel_gamma_b(H_b, T, m)
+                                 if H_b and _finite(m) and _finite(T) else None)
+    return out
+
+
 def _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg):
     """The first snapshot of the developed train with a front face steeper than
     steep_face_deg under a crest: (t index, face index, crest index, trough index) or None."""
@@ -265,6 +309,7 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     gap_min = GAP_MIN * H_ref if gap_min is None else float(gap_min)
     min_depth = MIN_DEPTH * H_ref if min_depth is None else float(min_depth)
     result = {"incipient": _null_definition(), "max_height": _null_definition(),
+              "incipient_waves": None,
               "xi0": xi0, "type_predicted": classify_breaker(xi0) if xi0 is not None else None,
               "type_observed": "none", "figures_use": FIGURES_USE,
               "H0": H0, "T": T, "L0": L0, "slope": m,
@@ -345,6 +390,7 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     for d in (inc, mh):  # how many particle spacings the breaker is tall
         d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
     result["incipient"], result["max_height"] = inc, mh
+    result["incipient_waves"] = _per_wave(prof, [e for e in events if e[4]], H0, L0, T, m)
     return _finish(run_dir, result, write)
 
 
