@@ -213,8 +213,8 @@ def wave_windows(t_events, T):
 
 
 def _per_wave(prof, dev_events, H0, L0, T, m):
-    """The incipient break point of every developed wave and their mean and spread (module
-    docstring)."""
+    """The incipient break point of every developed wave, and their median, mean and spread
+    (module docstring)."""
     xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
     ordered = sorted(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
     waves = []

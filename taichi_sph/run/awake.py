@@ -4,10 +4,10 @@ A step launches a few parallel loops, each a few milliseconds long, with serial 
 Python in between. Taichi's CPU thread pool puts its workers to sleep on a condition variable
 as soon as a loop ends; a core with nothing to run goes idle, and on a virtual machine an idle
 virtual CPU is halted and must be woken by the host. Measured on this project's 2-core VM
-(docs/performance.md, "Waking the second core"): in a third of case 2's neighbour passes the
-worker woke too late to take its half, and the pass ran on one thread (6.5 ms instead of
-3.4 ms). OpenMP avoids this by spinning a while before it sleeps (OMP_WAIT_POLICY), which
-is why DualSPHysics' CPU code scales where a sleeping pool does not.
+(docs/performance.md, "Two cores that work together"): in a third of case 2's neighbour
+passes the worker woke too late to take its half, and the pass ran on one thread (6.5 ms
+instead of 3.4 ms). OpenMP avoids this by spinning a while before it sleeps
+(OMP_WAIT_POLICY), which is why DualSPHysics' CPU code scales where a sleeping pool does not.
 
 ``cores_awake(n)`` starts n processes that spin at the lowest scheduling class (Linux's
 SCHED_IDLE: they run only on a core that has nothing else to run, and give it up at once),
