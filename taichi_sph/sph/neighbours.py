@@ -13,10 +13,11 @@ wall lines, so the boundary particles would only be candidates to test and skip)
 
 Cells are h wide (``CELLS_PER_SUPPORT`` = 2 across the support 2h): a search visits the 5x5
 cells around a particle, 42 candidates on the initial lattice for its 21 neighbours, where
-3x3 cells of 2h give 61. Cells are numbered row by row, so the cells of one row of that block
-are consecutive in ``order``: a search reads five contiguous ranges. The fluid particles
-themselves are put in cell order every ``REORDER_EVERY`` steps (``sort_fluid``), so that
-neighbours are also neighbours in memory as the flow mixes.
+3x3 cells of 2h give 61. Cells are numbered column by column, bottom to top, so the cells of
+one column of that block are consecutive in ``order``: a search reads five contiguous
+ranges. The fluid particles themselves are put in cell order every ``REORDER_EVERY`` steps
+(``sort_fluid``), so that neighbours are also neighbours in memory as the flow mixes: a
+particle's neighbours lie within two columns of it, a few hundred particles away.
 
 Two ways through the pairs. ``for_neighbours`` gathers: each fluid particle visits all its
 neighbours, so every pair is found and evaluated twice, once from each side.
@@ -26,6 +27,9 @@ in it and whose second lies after it in the same cell, in the two cells above it
 two columns to its right. A strip's pairs touch only its own columns and the two beyond, so the
 strips of one parity (every second strip) share no particle and run in parallel without
 atomics, and each particle's sums are added up in the same order whatever the thread count.
+Column by column, a strip's particles are one contiguous range of ``order``, counted in O(1)
+(``strip_particles``), so the strips can be shared among the threads by their particles
+(symmetric_pass.py ``_strips``; docs/performance.md "Cells column by column").
 """
 
 import taichi as ti
@@ -55,6 +59,7 @@ class NeighbourGrid:
         self.lo = ti.Vector.field(2, real, ())            # lower corner of the grid
         self.hi = ti.Vector.field(2, real, ())            # upper corner of the fluid
         self.nx = ti.field(ti.i32, ())  # cells across the box
+        self.ny = ti.field(ti.i32, ())  # cells up the box
         self.n_cells = ti.field(ti.i32, ())
         self.x_sorted = ti.Vector.field(2, real, ps.n)    # positions in the order of order
 
@@ -64,8 +69,8 @@ class NeighbourGrid:
 
     @ti.func
     def cell_index(self, cx, cy):
-        """Number of the cell in column cx, row cy: row by row."""
-        return cy * self.nx[None] + cx
+        """Number of the cell in column cx, row cy: column by column."""
+        return cx * self.ny[None] + cy
 
     @ti.kernel
     def build(self):
@@ -82,8 +87,9 @@ class NeighbourGrid:
         self.lo[None] -= CELLS_PER_SUPPORT * ti.Vector([self.cell_size, self.cell_size])
         nxy = self.cell_coords(self.hi[None]) + CELLS_PER_SUPPORT + 1
         self.nx[None] = nxy[0]
-        self.n_cells[None] = ti.min(nxy[0] * nxy[1], self.max_cells)
-        n, n_cells, nx = ps.n_active(), self.n_cells[None], self.nx[None]
+        self.ny[None] = ti.min(nxy[1], self.max_cells // nxy[0])
+        self.n_cells[None] = self.nx[None] * self.ny[None]
+        n, n_cells, nx, ny = ps.n_active(), self.n_cells[None], self.nx[None], self.ny[None]
         ti.loop_config(serialize=True)
         for c in range(n_cells + 2):
             self.start[c] = 0
@@ -91,7 +97,7 @@ class NeighbourGrid:
         for i in range(n):  # cell of each particle, particles per cell
             c = self.cell_coords(ps.x[i])
             cell = n_cells
-            if 0 <= c[0] < nx and c[1] >= 0 and self.cell_index(c[0], c[1]) < n_cells:
+            if 0 <= c[0] < nx and 0 <= c[1] < ny:
                 cell = self.cell_index(c[0], c[1])
             if ti.static(not self.boundary_particles):  # noqa: SIM102 (a compile-time if)
                 if ps.n_fluid <= i < ps.n_real:
@@ -130,15 +136,16 @@ class NeighbourGrid:
     @ti.func
     def for_neighbours(self, i, task: ti.template(), acc: ti.template()):
         """Call task(i, j, r_ij, r2, acc) for every particle j within 2h of fluid particle i:
-        the rows of cells around it, each a contiguous range of ``order`` (and of
-        ``x_sorted``, so the candidates are read in sequence); returns how many there were."""
+        the columns of cells around it, each a contiguous range of ``order`` (and of
+        ``x_sorted``, so the candidates are read in sequence); returns how many there were.
+        A fluid particle's cell is at least C cells inside the grid (build)."""
         C = ti.static(CELLS_PER_SUPPORT)
         x_i = self.ps.x[i]
         c = self.cell_coords(x_i)
         n = 0
-        for dy in ti.static(range(-C, C + 1)):
-            row = self.cell_index(c[0], c[1] + dy)
-            for k in range(self.start[row - C], self.start[row + C + 1]):
+        for dx in ti.static(range(-C, C + 1)):
+            column = self.cell_index(c[0] + dx, c[1])
+            for k in range(self.start[column - C], self.start[column + C + 1]):
                 r_ij = x_i - self.x_sorted[k]
                 r2 = r_ij.norm_sqr()
                 if 0.0 < r2 < self.support**2:
@@ -152,33 +159,32 @@ class NeighbourGrid:
         return (self.nx[None] + STRIP_COLUMNS - 1) // STRIP_COLUMNS
 
     @ti.func
+    def strip_particles(self, k):
+        """Particles in column strip k (after a build): its cells are one range of order."""
+        return (self.start[self.cell_index(ti.min((k + 1) * STRIP_COLUMNS, self.nx[None]), 0)]
+                - self.start[self.cell_index(k * STRIP_COLUMNS, 0)])
+
+    @ti.func
     def for_pairs_in_strip(self, k, task: ti.template()):
         """Call task(i, j, r_ij, r2) once for every pair within 2h whose first particle i lies
-        in column strip k (module docstring): j after i in its cell, in the C cells above
-        it, or in the C columns to its right (rows C below to C above). The 1 + C + (2C + 1)
-        ranges of candidates are taken in a loop, not unrolled, so that the task is compiled
-        once."""
+        in column strip k (module docstring): j after i in its cell or in the C cells above
+        it (one range of ``order``, cells being numbered up each column), or in the C columns
+        to its right, rows C below to C above (one range each). The 1 + C ranges are taken
+        in a loop, not unrolled, so that the task is compiled once."""
         C = ti.static(CELLS_PER_SUPPORT)
-        nx = self.nx[None]
-        ny = self.n_cells[None] // nx
+        nx, ny = self.nx[None], self.ny[None]
         for cx in range(k * STRIP_COLUMNS, ti.min((k + 1) * STRIP_COLUMNS, nx)):
-            right = ti.min(cx + C, nx - 1)  # the last column to the right that exists
             for cy in range(ny):
                 cell = self.cell_index(cx, cy)
+                low, high = ti.max(cy - C, 0), ti.min(cy + C, ny - 1)  # the rows in reach
                 for a in range(self.start[cell], self.start[cell + 1]):
-                    for r in range(1 + C + 2 * C + 1):
-                        b0, b1 = a + 1, self.start[cell + 1]  # r = 0: the rest of the cell
-                        if 1 <= r <= C:  # the cell r rows above
+                    for r in range(1 + C):
+                        b0, b1 = a + 1, self.start[self.cell_index(cx, high) + 1]  # r = 0
+                        if r > 0:  # column r to the right
                             b0, b1 = 0, 0
-                            if cy + r < ny:
-                                above = self.cell_index(cx, cy + r)
-                                b0, b1 = self.start[above], self.start[above + 1]
-                        elif r > C:  # row dy of the columns to the right
-                            dy = r - 2 * C - 1
-                            b0, b1 = 0, 0
-                            if 0 <= cy + dy < ny and cx < right:
-                                row = self.cell_index(cx + 1, cy + dy)
-                                b0, b1 = self.start[row], self.start[row + right - cx]
+                            if cx + r < nx:
+                                b0 = self.start[self.cell_index(cx + r, low)]
+                                b1 = self.start[self.cell_index(cx + r, high) + 1]
                         self._pairs_in(a, b0, b1, task)
 
     @ti.func

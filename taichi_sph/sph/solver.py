@@ -90,6 +90,7 @@ class Solver(SymmetricPass):
         self.symmetric = self.shifting == "none" and not self.kgc and (
             num["pair_pass"] == "symmetric" or (num["pair_pass"] == "auto" and cpu))
         self.strip_threads = ti.lang.impl.current_cfg().cpu_max_num_threads if cpu else 1
+        self.strip_first = ti.field(ti.i32, self.strip_threads + 1)  # symmetric_pass _strips
         self.lj_D = bnd["lj_D"] or 5.0 * g * setup.depth
         self.lj_r0 = bnd["spacing_over_dx"] * self.dx
         self.lj_p1, self.lj_p2 = bnd["lj_p1"], bnd["lj_p2"]

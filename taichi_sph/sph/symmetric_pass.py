@@ -20,7 +20,6 @@ from .xsph import xsph
 
 CPU_MIN_BLOCK = 512  # iterations Taichi's CPU backend gives a thread at least (its transform
 #                      make_cpu_multithreaded_range_for, Taichi 1.7): shorter loops run on one
-STRIPS_PER_TURN = 4  # a thread's run of neighbouring strips (_strips)
 
 
 @ti.data_oriented
@@ -125,19 +124,29 @@ class SymmetricPass:
         """A symmetric pass over the strips of one parity, in parallel. Taichi's CPU backend
         hands each of its T threads one contiguous block of a loop's range, of at least
         CPU_MIN_BLOCK iterations: the loop runs over T blocks of B >= CPU_MIN_BLOCK, and block
-        t takes runs of STRIPS_PER_TURN neighbouring strips, every T-th run, so that each
-        thread's strips are spread along the tank (blocks of a few hundred strips would
-        otherwise all go to one thread) and two threads rarely write neighbouring particles,
-        whose fields share cache lines."""
-        T, c = ti.static(self.strip_threads, STRIPS_PER_TURN)
-        n = self.grid.n_strips()
-        M = ((n + 1 - parity) // 2 + c * T - 1) // (c * T) * c  # strips of this parity a thread
-        B = ti.max(M, CPU_MIN_BLOCK)
-        for q in range(B * T):
-            t, j = q // B, q % B
-            k = 2 * ((j // c) * c * T + t * c + j % c) + parity
-            if j < M and k < n:
-                self.grid.for_pairs_in_strip(k, task)
+        t takes one run of neighbouring strips that holds about 1/T of the particles of this
+        parity's strips (``strip_first``, split serially first). A run's particles are one
+        block of memory (cells column by column, neighbours.py), so two threads rarely
+        write neighbouring particles, whose fields share cache lines."""
+        T = ti.static(self.strip_threads)
+        m = (self.grid.n_strips() + 1 - parity) // 2  # strips of this parity
+        for _ in range(1):  # one thread: the split
+            total, seen, t = 0, 0, 1
+            for q in range(m):
+                total += self.grid.strip_particles(2 * q + parity)
+            self.strip_first[0] = 0
+            for u in range(1, T + 1):
+                self.strip_first[u] = m
+            for q in range(m):
+                if t < T and seen * T >= t * total:  # thread t's run starts here
+                    self.strip_first[t] = q
+                    t += 1
+                seen += self.grid.strip_particles(2 * q + parity)
+        B = ti.max(m, CPU_MIN_BLOCK)
+        for p in range(B * T):
+            t, q = p // B, self.strip_first[p // B] + p % B
+            if q < self.strip_first[t + 1]:
+                self.grid.for_pairs_in_strip(2 * q + parity, task)
 
     @ti.func
     def _symmetric_pass(self, continuity: ti.template(), momentum: ti.template(),
