@@ -60,7 +60,6 @@ class NeighbourGrid:
         self.hi = ti.Vector.field(2, real, ())            # upper corner of the fluid
         self.nx = ti.field(ti.i32, ())  # cells across the box
         self.ny = ti.field(ti.i32, ())  # cells up the box
-        self.n_cells = ti.field(ti.i32, ())
         self.x_sorted = ti.Vector.field(2, real, ps.n)    # positions in the order of order
 
     @ti.func
@@ -88,8 +87,8 @@ class NeighbourGrid:
         nxy = self.cell_coords(self.hi[None]) + CELLS_PER_SUPPORT + 1
         self.nx[None] = nxy[0]
         self.ny[None] = ti.min(nxy[1], self.max_cells // nxy[0])
-        self.n_cells[None] = self.nx[None] * self.ny[None]
-        n, n_cells, nx, ny = ps.n_active(), self.n_cells[None], self.nx[None], self.ny[None]
+        n, nx, ny = ps.n_active(), self.nx[None], self.ny[None]
+        n_cells = nx * ny
         ti.loop_config(serialize=True)
         for c in range(n_cells + 2):
             self.start[c] = 0
