@@ -26,10 +26,12 @@ def installed(tmp_path_factory):
 
 
 def test_wheel_carries_the_cases(installed):
-    """Every TOML file of cases/ is in the wheel as taichi_sph/cases/NAME.toml."""
+    """Every TOML file of cases/ is in the wheel as taichi_sph/cases/NAME.toml, and the
+    schemes that cases extend (cases/schemes/) beside them."""
     wheel, _ = installed
     names = zipfile.ZipFile(wheel).namelist()
     assert CASES and all(f"taichi_sph/cases/{c}" in names for c in CASES)
+    assert "taichi_sph/cases/schemes/wave.toml" in names
     assert "taichi_sph/sph/solver.py" in names and "taichi_sph/analysis/breaking.py" in names
 
 

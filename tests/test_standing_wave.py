@@ -55,19 +55,26 @@ def test_fit_recovers_a_ring_down():
 
 
 def test_tank_rings_at_the_linear_frequency_and_loses_energy(run_small):
-    """Three periods of the standing wave at dx = 0.02 m (ka = 0.13): it rings at sigma of
-    linear dispersion within 2 % (the second-order frequency correction of a standing wave
-    at this steepness is under 1 %; the scheme's own dispersion at dx = 0.016 m measured
-    0.5 % low), starts at its amplitude within 5 % (the gauge reads a displaced lattice
-    within 0.5 %), and its amplitude decays at no less than viscosity's 2 nu k^2 (less 20 %
-    for a fit over three periods): a scheme that created energy, or a fit that read it so,
-    would fail. The decay itself is what docs/waves.md tabulates, not a pass mark."""
-    out, summary, cfg = run_small("standing_wave", "numerics.dx=0.02", "case.t_end=2.4")
+    """Six periods of the standing wave at the case's dx = 0.016 m (ka = 0.13): it rings at
+    sigma of linear dispersion within 2 % (the second-order frequency correction of a standing
+    wave at this steepness is under 1 %; the kernel's own dispersion at h = 2.5 dx measured
+    1.3 % low here, 2 % at dx = 0.02 m), starts at its amplitude within 5 % (the gauge reads a
+    displaced lattice within 0.5 %), and loses energy without creating any: its decay rate
+    lies between a quarter of viscosity's 2 nu k^2 and twice it. The SPH Laplacian leaves
+    out the stress at the free surface from which Lamb's 2 nu k^2 comes, so the scheme's rate
+    may fall below it (0.71 of it over these six periods, 0.92 over ten); a quarter is 2.6
+    standard errors of a six-period fit above zero (its residual, 2.4 % of the amplitude,
+    taken as white), so a scheme that kept or created energy fails. The upper bound fails a
+    scheme that dissipates like the boundary particles' bumps (2.8 times 2 nu k^2 over these
+    six periods; 5.5 at h = 2 dx, docs/waves.md "Where the energy goes"). Three periods were
+    too short a record: at dx = 0.02 m they read a growth of 0.002 1/s where six read a decay
+    of 0.008 1/s."""
+    out, summary, cfg = run_small("standing_wave", "case.t_end=4.8")
     m = summary["standing_wave"]["measured"]
     assert summary["status"] == "completed" and m["gauge"] == "g2"
     assert abs(m["sigma_over_theory"] - 1) < 0.02
     assert abs(m["amplitude0_over_a"] - 1) < 0.05
-    assert m["gamma"] > 0.8 * m["gamma_viscous"]
+    assert 0.25 * m["gamma_viscous"] < m["gamma"] < 2 * m["gamma_viscous"]
 
 
 def test_group_velocity_of_wavenumber_is_that_of_the_period():

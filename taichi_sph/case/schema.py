@@ -63,7 +63,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "dx": Key(float, 0.01, "initial particle spacing", "m", positive=True),
         "kernel": Key(str, "cubic", "smoothing kernel: the paper's cubic spline or Wendland C2",
                       choices=("cubic", "wendland")),
-        "h_over_dx": Key(float, 1.3, "smoothing length h / dx", lo=1.0, hi=2.5),
+        "h_over_dx": Key(float, 1.3, "smoothing length h / dx", lo=1.0, hi=3.0),
         "c0_factor": Key(float, 10.0, "artificial sound speed c0 = factor x u_ref", lo=5.0),
         "u_ref": Key(float, 0.0, "reference (largest expected) speed; 0 = from the geometry",
                      "m/s", lo=0.0),
