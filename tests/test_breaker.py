@@ -165,7 +165,10 @@ def test_fluid_fraction_inside_and_outside():
 def test_column_sum_equals_the_search_per_point():
     """column_fraction (each particle adds to the levels it reaches) and fluid_fraction_at (a
     k-d tree search per point) are two orders of one sum: over a disordered block, columns
-    at random x with their own base levels, the two agree to round-off (1e-12; phi ~ 1)."""
+    at random x with their own base levels, the two agree to round-off. column_fraction
+    evaluates the kernel in float32 (surface.py): 30-50 terms of phi ~ 1 at float32's 6e-8
+    give a few 1e-7 (measured 2.2e-7), so 1e-6; one particle's term left out or counted
+    twice would be 1e-2 or more."""
     rng = np.random.default_rng(7)
     pos = lattice(0.0, 1.0, 0.0, 0.3, DX)
     pos = pos + rng.uniform(-0.3 * DX, 0.3 * DX, pos.shape)
@@ -177,7 +180,7 @@ def test_column_sum_equals_the_search_per_point():
                            (y0[None, :] + dy * np.arange(n)[:, None]).ravel()])
     ref = fluid_fraction_at(pts, pos, DX, H).reshape(n, len(xc))
     assert phi.max() > 0.9 and phi.min() == 0.0  # levels inside the water and above it
-    assert np.max(np.abs(phi - ref)) < 1e-12
+    assert np.max(np.abs(phi - ref)) < 1e-6
 
 
 def test_fluid_fraction_wants_even_levels():

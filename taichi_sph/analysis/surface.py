@@ -101,16 +101,19 @@ def _column_fraction(sorted_xy, dx, h, xc, y0, dy, n):
     count = np.searchsorted(px, xc + R, "right") - lo
     K = min(int(math.floor(2 * R / dy)) + 1, n)  # the most levels one particle reaches
     o = np.arange(K)[:, None]
+    o_dy = (dy * o).astype(np.float32)
     chunks = max(1, int(math.ceil(int(count.sum()) * K / PAIR_LEVELS_PER_CHUNK)))
     for cols in np.array_split(np.arange(ncol), min(chunks, ncol)):
         c = np.repeat(cols, count[cols])  # (column, particle) pairs within 2h in x
         first = np.cumsum(count[cols]) - count[cols]
         j = np.repeat(lo[cols] - first, count[cols]) + np.arange(len(c))
-        rx2 = (px[j] - xc[c]) ** 2
+        rx2 = ((px[j] - xc[c]) ** 2).astype(np.float32)
         yrel = py[j] - y0[c]
         kmin = np.maximum(np.ceil((yrel - R) / dy), 0).astype(np.int64)
         span = np.minimum(np.floor((yrel + R) / dy), n - 1).astype(np.int64) - kmin
-        d = (yrel - dy * kmin) - dy * o  # [K, pairs]: to the levels kmin + o a particle reaches
+        # [K, pairs]: to the levels kmin + o a particle reaches, in float32 from here (half
+        # the time; a surface height moves by 2e-9 m)
+        d = (yrel - dy * kmin).astype(np.float32) - o_dy
         w = cubic_spline(np.sqrt(rx2 + d * d), h) * (o <= span)
         cell = np.minimum(kmin * ncol + c + ncol * o, n * ncol - 1)  # (a weight 0 if clipped)
         phi += np.bincount(cell.ravel(), weights=w.ravel(), minlength=n * ncol)
