@@ -34,7 +34,7 @@ def test_no_correction_before_it_has_learned():
     assert p.learned
 
 
-def in_front_of_the_paddle(p, s_gauge, t_end, a=0.01, phi=0.7, set_down=0.003):
+def in_front_of_the_paddle(p, s_gauge, t_end, a=0.01, phi=0.7, set_down=0.003, b=0.0):
     """The paddle p in a linear model of the water in front of it, fed back as in a run.
 
     A returning wave eta_in(0, t) = a cos(sigma t + phi) comes in; the paddle, a wall that
@@ -42,8 +42,9 @@ def in_front_of_the_paddle(p, s_gauge, t_end, a=0.01, phi=0.7, set_down=0.003):
     (m1 / sigma) U_c(t) (its linear transfer, docs/references.md 1.3), which would be 0 for a
     perfect absorber. At the measuring point s_gauge the paddle sees its own learned waves,
     the returning wave s / c before it reaches the paddle, the residual s / c after it left,
-    the evanescent modes of its correction G(s) X_c (docs/references.md 1.5) and a set-down.
-    Returns the times after learning and the residual R(0, t) there."""
+    the evanescent modes of its correction G(s) X_c (docs/references.md 1.5), a set-down and
+    a second harmonic b cos(2 sigma t) bound to neither wave (as incident and reflected waves
+    make together). Returns the times after learning and the residual R(0, t) there."""
     tg = p.target
     c = tg.sigma / tg.k
     G = piston_evanescent_gain(tg.T, tg.d, s_gauge)
@@ -56,16 +57,17 @@ def in_front_of_the_paddle(p, s_gauge, t_end, a=0.01, phi=0.7, set_down=0.003):
         R_s = np.interp(t - s_gauge / c, ts[:i], R) if i else 0.0
         eta_in_s = a * math.cos(tg.sigma * (t + s_gauge / c) + phi)
         X_c = p.position(t) - tg.position(t)
-        p.feedback(t, made_here(t) + eta_in_s + R_s + G * X_c - set_down)
+        p.feedback(t, made_here(t) + eta_in_s + R_s + G * X_c - set_down
+                   + b * math.cos(2.0 * tg.sigma * t))
         U_c = p.velocity(t) - tg.velocity(t)
         R.append(eta_in[i] + tg.m1 / tg.sigma * U_c)
     return ts, np.array(R)
 
 
-def residual_amplitude(ts, R, t_from):
-    """Amplitude [m] of the first harmonic of R over t >= t_from."""
+def residual_amplitude(ts, R, t_from, harmonic=1):
+    """Amplitude [m] of the first (or another) harmonic of R over t >= t_from."""
     late = ts >= t_from
-    return 2.0 * abs(np.mean(R[late] * np.exp(1j * 2 * math.pi / 0.8 * ts[late])))
+    return 2.0 * abs(np.mean(R[late] * np.exp(1j * harmonic * 2 * math.pi / 0.8 * ts[late])))
 
 
 def test_correction_cancels_a_returning_wave():
@@ -81,6 +83,19 @@ def test_correction_cancels_a_returning_wave():
     assert residual_amplitude(ts, R, 15.2) < 0.05 * a
     X = [p.position(t) - p.target.position(t) for t in ts[-80:]]
     assert np.abs(X).max() < 2.2 * a / p.target.m1
+
+
+def test_correction_ignores_a_second_harmonic():
+    """A second harmonic at the measuring point that belongs to no returning wave (in front of
+    a wall, incident and reflected waves make one together; here 6 mm, 0.6 of the returning
+    wave) is not answered: the half-period comb passes the paddle's frequency and removes the
+    even harmonics, so the paddle sends out less than 5 % of it while it still absorbs the
+    returning wave to 5 %. (With the mean over the last period removed, the filter before the
+    comb, the paddle sent out half of it, 0.50 b, measured with this test.)"""
+    p, a, b = paddle(), 0.01, 0.006
+    ts, R = in_front_of_the_paddle(p, 0.0, 16.0, a=a, b=b)
+    assert residual_amplitude(ts, R, 15.2) < 0.05 * a
+    assert residual_amplitude(ts, R, 15.2, harmonic=2) < 0.05 * b
 
 
 def test_state_round_trip():

@@ -36,15 +36,21 @@ wave at the paddle in phase. Used at once, it would lead the wave by k s (0.4 ra
 dx = 0.016 m) and leave a fifth of the reflection in the flume (the residual of a phase
 error phi is 2 sin(phi / 2) of it).
 
-Three filters keep the paddle in place: eta_R has its mean over the last period removed (a
-set-down or a slow seiche would otherwise push the paddle steadily one way; the correction
-starts once a period of eta_R is there to average), a drift term -X_c / (5 T) pulls the
-accumulated correction X_c back to zero, and the correction's gain rises smoothly over its
-first two periods (started at full gain on a wave already there, the integral of U_c jumped:
-the paddle's mean position moved by two thirds of its stroke and set the closed flume of
-`reflecting_wall` sloshing). The correction is updated at
-every sample of the run's gauges and held linear in between (so the paddle's acceleration
-stays finite).
+eta_R goes through a half-period comb, (eta_R(t) - eta_R(t - T/2)) / 2: a wave of the
+paddle's period (and its odd harmonics) passes unchanged and in phase, while the mean level
+and the even harmonics are removed. A set-down or a slow seiche would otherwise push the
+paddle steadily one way, and in front of a reflecting wall the incident and reflected waves
+make a second harmonic together that is bound to neither: fed to the linear correction, it
+was answered as if it were a returning wave. In the closed flume's steep standing wave
+(H = 0.08 m, 2H / L = 0.16) the incident height sank to 0.66 of the target over the last 8
+periods with the mean of the last period removed, the filter before the comb, and holds at
+0.97 with the comb (docs/waves.md). The correction starts once a period of eta_R is there.
+Two more filters keep the paddle in place: a drift term -X_c / (5 T) pulls the accumulated
+correction X_c back to zero, and the correction's gain rises smoothly over its first two
+periods (started at full gain on a wave already there, the integral of U_c jumped: the
+paddle's mean position moved by two thirds of its stroke and set the closed flume of
+`reflecting_wall` sloshing). The correction is updated at every sample of the run's gauges
+and held linear in between (so the paddle's acceleration stays finite).
 """
 
 from __future__ import annotations
@@ -81,7 +87,7 @@ class AbsorbingPaddle:
         self.n_phase = max(8, int(round(target.T / self.dt_sample)))
         self.ref_sum = np.zeros(self.n_phase)
         self.ref_count = np.zeros(self.n_phase)
-        self.recent = []  # (t, eta_R) of the last period, for its mean
+        self.recent = []  # (t, eta_R) of the last period, for the comb
         self.t_k, self.U_k, self.U_next, self.X_k = 0.0, 0.0, 0.0, 0.0
         self.eta_R = math.nan  # the returning wave the correction now cancels [m]
 
@@ -137,11 +143,12 @@ class AbsorbingPaddle:
                  - self.evanescent * self.X_k)  # less the correction's own local modes
         full = bool(self.recent) and self.recent[0][0] <= t - self.T + 0.5 * self.dt_sample
         self.recent = [(tr, e) for tr, e in self.recent if tr > t - self.T] + [(t, eta_R)]
-        if not full:  # a period of eta_R first, so that its mean is the mean
+        if not full:  # a period of eta_R first: the comb reaches T/2 + s/c back
             self.U_next = self.U_k
             return
         tr, er = np.array(self.recent).T
-        self.eta_R = float(np.interp(t - self.delay, tr, er) - er.mean())  # at the paddle
+        t_p = t - self.delay  # what was measured then is at the paddle now
+        self.eta_R = 0.5 * float(np.interp(t_p, tr, er) - np.interp(t_p - 0.5 * self.T, tr, er))
         started = ramp(t - self.t_learn[1] - self.T, START_PERIODS * self.T)[0]
         self.U_next = -started * self.gain * self.eta_R - self.X_k / (DRIFT_PERIODS * self.T)
 
