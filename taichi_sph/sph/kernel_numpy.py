@@ -22,8 +22,9 @@ KAPPA = 2.0  #: support radius in units of h
 def cubic_spline(r, h):
     """Cubic spline W(r, h), vectorised over r, as sigma/4 ((2 - q)+^3 - 4 (1 - q)+^3): the
     two pieces above in one expression without a branch (the analyses evaluate it ~1e8 times
-    a run). In float32 for float32 r (twice as fast), else in float64."""
-    q = np.asarray(r, np.result_type(r, np.float32)) / h
+    a run). In float32 for a float32 array r (twice as fast), else in float64."""
+    r = np.asarray(r)
+    q = (r if r.dtype == np.float32 else r.astype(float)) / h
     a = np.maximum(2.0 - q, 0.0)
     b = np.maximum(1.0 - q, 0.0)
     return (2.5 / (7.0 * math.pi * h * h)) * (a * a * a - 4.0 * (b * b * b))
