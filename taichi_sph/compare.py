@@ -20,8 +20,11 @@ COLUMNS = ("run", "dx", "H_over_dx", *SCHEME_KEYS, "quantity", "where", "value")
 def comparison_rows(run_dirs: list[Path]) -> list[dict]:
     """One row per (run, measured quantity, gauge or window): H/H_theory, a2/a2_theory and the
     phase lag per gauge; the velocity amplitude ratio, noise and nn_spread per window; the
-    paddle's efficiency. Runs without a Stokes analysis give no rows. A run is labelled by its
-    folder's name, or by its path where two folders share a name."""
+    paddle's efficiency; over the gauges past the evanescent zone, the phase lead per metre
+    beside Stokes' third-order one and the height decay per metre beside its viscous share;
+    the energy height's decay per metre from 1 m on (analysis/wave_energy.py). Runs without
+    a Stokes analysis give no rows. A run is labelled by its folder's name, or by its path
+    where two folders share a name."""
     rows = []
     names = [Path(d).name for d in run_dirs]
     for run_dir in run_dirs:
@@ -51,12 +54,23 @@ def comparison_rows(run_dirs: list[Path]) -> list[dict]:
             for q in ("amplitude_ratio", "noise", "nn_spread"):
                 add(f"velocity {q}", where, w.get(q))
         add("paddle efficiency", "paddle", (stokes.get("paddle") or {}).get("efficiency"))
+        trend, decay = stokes.get("phase_trend") or {}, stokes.get("height_decay") or {}
+        for quantity, block, key in (("phase lead per m", trend, "lead_per_m"),
+                                     ("third-order lead per m", trend, "lead_per_m_third_order"),
+                                     ("height decay per m", decay, "per_m"),
+                                     ("viscous decay per m", decay, "viscous_per_m")):
+            if block.get("gauges_x"):
+                x = block["gauges_x"]
+                add(quantity, f"{min(x):g}-{max(x):g} m", block.get(key))
+        add("energy decay per m", "from 1 m", (summary.get("wave_energy") or {}).get("decay_per_m"))
     return rows
 
 
 def compare_runs(run_dirs: list[Path], out_dir: Path) -> Path:
-    """Write comparison.csv and comparison.png into out_dir; returns the CSV's path."""
-    from .viz.comparison_plot import plot_comparison
+    """Write comparison.csv and comparison.png into out_dir, and convergence.png where runs of
+    the first run's scheme differ in dx (runs of other schemes left out of it); returns the
+    CSV's path."""
+    from .viz.comparison_plot import plot_comparison, plot_convergence
 
     rows = comparison_rows([Path(d) for d in run_dirs])
     out_dir = Path(out_dir)
@@ -67,4 +81,8 @@ def compare_runs(run_dirs: list[Path], out_dir: Path) -> Path:
         writer.writeheader()
         writer.writerows(rows)
     plot_comparison(rows, out_dir / "comparison.png")
+    scheme = [r[k] for k in SCHEME_KEYS for r in rows[:1]]
+    same = [r for r in rows if [r[k] for k in SCHEME_KEYS] == scheme]
+    if len({r["dx"] for r in same}) > 1:
+        plot_convergence(same, out_dir / "convergence.png")
     return table

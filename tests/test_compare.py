@@ -43,3 +43,31 @@ def test_compare_tabulates_each_run(tmp_path, capsys):
     kernels = {r["run"]: r["kernel"] for r in rows}
     assert kernels == {"coarse": "wendland", "fine": "cubic"}
     assert float(rows[0]["H_over_dx"]) == pytest.approx(5.0)
+
+
+def test_compare_draws_convergence_of_one_scheme(tmp_path):
+    """Runs of one scheme at two spacings give convergence.png, and each run's phase lead,
+    height decay (with their theory values) and energy decay are rows of the table; a single
+    spacing gives no convergence.png."""
+    for name, dx in (("coarse", 0.016), ("fine", 0.008)):
+        _fake_run(tmp_path / name, dx, 0.9)
+        rd = RunDir(tmp_path / name)
+        s = rd.read_summary()
+        s["stokes"]["phase_trend"] = {"gauges_x": [1.0, 3.0], "lead_per_m": 0.1,
+                                      "lead_per_m_third_order": 0.3}
+        s["stokes"]["height_decay"] = {"gauges_x": [1.0, 3.0], "per_m": 0.04,
+                                       "viscous_per_m": 0.012}
+        s["wave_energy"] = {"decay_per_m": 0.03}
+        rd.write_summary(s)
+    assert main(["compare", str(tmp_path / "coarse"), "--out", str(tmp_path / "one")]) == 0
+    assert not (tmp_path / "one" / "convergence.png").exists()
+    assert main(["compare", str(tmp_path / "coarse"), str(tmp_path / "fine"),
+                 "--out", str(tmp_path / "two")]) == 0
+    assert (tmp_path / "two" / "convergence.png").stat().st_size > 0
+    rows = list(csv.DictReader((tmp_path / "two" / "comparison.csv").open()))
+    got = {(r["run"], r["quantity"], r["where"]): float(r["value"]) for r in rows}
+    assert got[("fine", "phase lead per m", "1-3 m")] == 0.1
+    assert got[("fine", "third-order lead per m", "1-3 m")] == 0.3
+    assert got[("coarse", "height decay per m", "1-3 m")] == 0.04
+    assert got[("coarse", "viscous decay per m", "1-3 m")] == 0.012
+    assert got[("fine", "energy decay per m", "from 1 m")] == 0.03

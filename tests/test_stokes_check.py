@@ -288,3 +288,31 @@ def test_phase_trend_against_third_order(tmp_path):
     H_mean = trend["H_mean"]
     assert trend["lead_per_m_third_order"] == pytest.approx(
         wavenumber(T, D) - third_order_wavenumber(H_mean, T, D), rel=1e-12)
+
+
+def test_height_decay_against_viscosity(tmp_path):
+    """A wave whose height falls as exp(-0.04 x) along the gauges past the evanescent zone
+    loses 0.04 of it per metre (least squares through the zero up-crossing heights; the gauge
+    noise and the crests sampled 80 times a period leave 2.5e-4 1/m, 1e-3 allowed, against the
+    1-5e-2 1/m the flume runs lose); beside it the
+    viscous share 2 nu k^2 / c_g for the case's nu plus alpha h c0 / 8 (Lamb; Monaghan 2005),
+    exactly. A run without case.toml has no viscosity to compare with."""
+    beta = 0.04
+    gauge_x = (1.0, 1.5, 2.0, 2.5)
+    rd = make_run(tmp_path, gauge_x=gauge_x, snapshot_times=(9.6,))
+    summary = load_summary(tmp_path)
+    rd.write_summary({**summary, "c0": 20.0})
+    rd.write_case({"numerics": {"nu": 1e-4, "alpha": 0.01}})
+    t, names, eta = read_gauges(rd.gauges_path)
+    cols = [np.exp(-beta * x) * synthetic_eta(x, t) for x in gauge_x]
+    np.savetxt(rd.gauges_path, np.column_stack([t] + cols), fmt="%.6f", delimiter=",",
+               header="t," + ",".join(names), comments="")
+    decay = analyze_run(tmp_path)["height_decay"]
+    assert decay["gauges_x"] == list(gauge_x)
+    assert decay["per_m"] == pytest.approx(beta, abs=1e-3)
+    nu = 1e-4 + 0.01 * 1.3 * DX * 20.0 / 8
+    assert decay["nu"] == pytest.approx(nu, rel=1e-12)
+    assert decay["viscous_per_m"] == pytest.approx(
+        2 * nu * wavenumber(T, D) ** 2 / group_velocity(T, D), rel=1e-12)
+    (tmp_path / "case.toml").unlink()
+    assert analyze_run(tmp_path)["height_decay"]["viscous_per_m"] is None

@@ -54,6 +54,14 @@ about 1e-2 there, docs/references.md 1.5) to the first of the beach toe, the dam
 and
 2h before the end of the fluid. It reports the rms of eta_measured - eta_theory [m] there
 (phase lag included) and the mean zero up-crossing height along x over H.
+
+Height decay along the flume: the least-squares slope of ln H_measured over the gauges past
+the evanescent zone, as the fraction of its height the wave loses per metre, beside what the
+run's own viscosity takes from a progressive wave, 2 nu k^2 / c_g per metre (the amplitude of
+a gravity wave in a viscous fluid decays as exp(-2 nu k^2 t), Lamb 1932 art. 348, and travels
+at c_g; docs/references.md 1.8), nu being the laminar viscosity of the run's case.toml plus
+the artificial viscosity's equivalent alpha h c0 / 8 (Monaghan 2005, 2D; docs/references.md
+4.3). What a run loses beyond that share is the scheme's.
 """
 
 from __future__ import annotations
@@ -283,12 +291,15 @@ def _profile(run_dir: Path, summary: dict, windows):
 def analyze_run(run_dir) -> dict:
     """Compare a wave run with 2nd-order Stokes theory; write summary "stokes".
 
-    Reads summary.json (wave, gauges, still_water_level, snapshots, dx, h, beach, absorber),
-    gauges.csv and the chosen snapshot. Returns the ``stokes`` dict stored in
-    summary.json: per gauge name {x, t_window, n_waves, H_measured, H_theory, ratio, a1,
-    a1_theory, a2, a2_theory, phase_lag_rad, phase2_lag_rad, eta_mean, T_measured} in m, s,
-    rad (or {x, note} when the window is too short), and "profile" {t, file, x_window,
-    rms_error, H_ratio}. Raises ValueError for a run without waves.
+    Reads summary.json (wave, gauges, still_water_level, snapshots, dx, h, c0, beach,
+    absorber), gauges.csv, the chosen snapshot, paddle.csv and case.toml where there are.
+    Returns the ``stokes`` dict stored in summary.json: per gauge name {x, t_window, n_waves,
+    H_measured, H_theory, ratio, a1, a1_theory, a2, a2_theory, phase_lag_rad, phase2_lag_rad,
+    eta_mean, T_measured} in m, s, rad (or {x, note} when the window is too short), "profile"
+    {t, file, x_window, rms_error, H_ratio}, "phase_trend" {gauges_x, lead_per_m,
+    lead_per_m_third_order, H_mean} [rad/m], "height_decay" {gauges_x, per_m, nu,
+    viscous_per_m} [1/m, m^2/s] and, with paddle.csv, "paddle". Raises ValueError for a run
+    without waves.
     """
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
@@ -312,6 +323,7 @@ def analyze_run(run_dir) -> dict:
                 res["near_paddle"] = True  # the paddle's evanescent modes are still there
     stokes["profile"] = _profile(run_dir, summary, windows)
     stokes["phase_trend"] = _phase_trend(stokes, wave)
+    stokes["height_decay"] = _height_decay(stokes, wave, _viscosity(run_dir, summary))
     if (run_dir / "paddle.csv").exists():
         stokes["paddle"] = _paddle_power(run_dir, summary, stokes)
     RunDir(run_dir).update_summary(stokes=stokes)
@@ -333,6 +345,30 @@ def _phase_trend(stokes: dict, wave: dict) -> dict:
     return {"gauges_x": x.tolist(), "lead_per_m": float(np.polyfit(x, lead, 1)[0]),
             "lead_per_m_third_order": wavenumber(T, d) - third_order_wavenumber(H, T, d),
             "H_mean": H}
+
+
+def _viscosity(run_dir: Path, summary: dict) -> float | None:
+    """The run's kinematic viscosity [m^2/s]: laminar nu plus the artificial viscosity's
+    alpha h c0 / 8; None for a run directory without its case.toml."""
+    if not (run_dir / "case.toml").exists():
+        return None
+    num = RunDir(run_dir).read_case().get("numerics", {})
+    nu, alpha = float(num.get("nu", 0.0)), float(num.get("alpha", 0.0))
+    return nu + (alpha * float(summary["h"]) * float(summary["c0"]) / 8 if alpha else 0.0)
+
+
+def _height_decay(stokes: dict, wave: dict, nu: float | None) -> dict:
+    """The fraction of its height the wave loses per metre over the gauges past the
+    evanescent zone (-d ln H / dx, least squares), beside the viscous share 2 nu k^2 / c_g."""
+    rows = [r for r in stokes.values() if isinstance(r, dict) and "n_waves" in r
+            and not r.get("near_paddle") and r.get("H_measured")]
+    if len(rows) < 2:
+        return {"note": "fewer than two gauges past the evanescent zone"}
+    x = np.array([r["x"] for r in rows])
+    slope = float(np.polyfit(x, np.log([r["H_measured"] for r in rows]), 1)[0])
+    T, d = float(wave["T"]), float(wave["d"])
+    viscous = None if nu is None else 2 * nu * wavenumber(T, d) ** 2 / group_velocity(T, d)
+    return {"gauges_x": x.tolist(), "per_m": -slope, "nu": nu, "viscous_per_m": viscous}
 
 
 def _paddle_power(run_dir: Path, summary: dict, stokes: dict) -> dict:

@@ -1,5 +1,8 @@
 """comparison.png of ``taichi-sph compare``: per run, H/H_theory along the flume and the
-velocity field's amplitude and noise per window, from the rows of compare.comparison_rows."""
+velocity field's amplitude and noise per window; and convergence.png, the same numbers against
+dx where the runs differ in it: the height per gauge, its decay per metre beside the viscous
+share, the phase lead per metre beside Stokes' third order. From the rows of
+compare.comparison_rows."""
 
 from __future__ import annotations
 
@@ -34,5 +37,48 @@ def plot_comparison(rows: list[dict], path) -> None:
         if ref is not None:
             ax.axhline(ref, color="k", lw=0.8, ls="--")
     axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=110)
+
+
+def _against_dx(rows: list[dict], quantity: str) -> dict[str, list[tuple[float, float]]]:
+    """{where: [(dx, value), ...] in order of dx} for one quantity."""
+    out: dict[str, list[tuple[float, float]]] = {}
+    for r in rows:
+        if r["quantity"] == quantity:
+            out.setdefault(r["where"], []).append((float(r["dx"]), float(r["value"])))
+    return {w: sorted(p) for w, p in out.items()}
+
+
+def _lines(ax, rows, measured, reference, scale):
+    """Each measured quantity against dx (markers), its theory value (dashed), times scale."""
+    for quantity, style in ([(q, dict(marker="o", ms=4)) for q in measured]
+                            + [(reference, dict(ls="--", color="k", lw=0.8))]):
+        for where, pts in _against_dx(rows, quantity).items():
+            dx, v = zip(*pts)
+            ax.plot(dx, [scale * y for y in v], label=f"{quantity}, {where}", **style)
+    ax.legend(fontsize=7)
+
+
+def plot_convergence(rows: list[dict], path) -> None:
+    fig = Figure(figsize=(12, 3.8))
+    ax_h, ax_decay, ax_lead = fig.subplots(1, 3)
+    gauges = _against_dx(rows, "H/H_theory")
+    for where in sorted(gauges, key=_metres):
+        if _metres(where) >= 1.0:
+            ax_h.plot(*zip(*gauges[where]), marker="o", ms=4, label=where)
+    ax_h.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax_h.axhspan(0.95, 1.05, color="0.9", zorder=0)
+    ax_h.set_ylabel("H / H_theory")
+    ax_h.legend(fontsize=7)
+    _lines(ax_decay, rows, ("height decay per m", "energy decay per m"),
+           "viscous decay per m", 100)
+    ax_decay.set_ylabel("height lost [%/m]")
+    _lines(ax_lead, rows, ("phase lead per m",), "third-order lead per m", 1)
+    ax_lead.set_ylabel("phase lead [rad/m]")
+    for ax in (ax_h, ax_decay, ax_lead):
+        ax.set_xlabel("dx [m]")
+        ax.set_xlim(left=0.0)
+        ax.grid(alpha=0.3)
     fig.tight_layout()
     save_figure(fig, path, dpi=110)

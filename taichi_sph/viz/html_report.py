@@ -20,7 +20,7 @@ Public API
     ``{"python": ..., "taichi_sph": ..., "taichi": ..., "numpy": ..., "matplotlib": ...,
     "meshio": ..., "imageio": ...}``; "not installed" for a missing package.
 
-Figures shown, in this order, when present: ``stokes.png``, ``reflection.png``,
+Figures shown, in this order, when present: ``stokes.png``, ``energy.png``, ``reflection.png``,
 ``profiles.png``, ``vectors.png``, ``breaker*.png``, ``animation.gif``, the last
 ``frames/NNNNN.png``, then any other ``*.png``/``*.gif``/``*.jpg``/``*.svg`` at the top of the
 run directory.
@@ -78,6 +78,7 @@ REFLECTION_ROWS = (("gauges", "gauges", ""), ("x", "gauge positions x", "m"),
 APART = {"stokes": ("profile",), "breaker": ()}
 
 FIGURES = (("stokes.png", "Generated waves at the gauges against 2nd-order Stokes theory"),
+           ("energy.png", "The waves' energy along the flume, and the paddle's work"),
            ("reflection.png", "Incident and reflected waves separated at the reflection "
             "gauges"),
            ("runup.png", "Run-up: the shoreline's height above still water"),

@@ -1,0 +1,151 @@
+"""The waves' energy along a flume, from the snapshots: where the paddle's work goes.
+
+The gauges give the wave's height at nine places; the energy gives it everywhere, from the
+whole water column. In bins of x about a quarter wavelength wide (a whole number of dx, so
+that a lattice puts the same number of particle columns in each), from 2h beyond the
+paddle's furthest position on, each snapshot gives
+
+* the kinetic energy per metre of flume, KE = sum over the bin's fluid particles of
+  m |u|^2 / 2, divided by the bin's width (m = rho0 times the still water's area over the
+  number of fluid particles: every particle has the same mass in a flume without beach);
+* the waves' potential energy per metre, PE = rho0 g eta^2 / 2 averaged over the bin, eta
+  the free surface above still water (``stokes.profile_curve``).
+
+A linear wave carries as much of one as of the other, E = KE + PE = rho g H^2 / 8 per metre
+averaged over a period (docs/references.md 1.9), so over each whole period the bin's
+"energy height" H_E = sqrt(8 <KE + PE> / (rho g)) is the height of the wave that carries
+that energy; its fall along x is the loss, its fall at one x over time a flume that changes,
+and KE against PE (each H_E^2 / 2 in these units) tells a velocity field that has lost
+energy from a surface that has not. A bin counts where waves are developed and unreflected
+over the whole period (``stokes.developed_start``, ``stokes.reflection_free_end``).
+
+The budget: the paddle's work W(t) = int F U dt (paddle.csv), taken at whole periods where
+its hydrostatic part (F0 times a displacement that comes back) and the water's elastic
+energy average out, against the waves' energy in the whole flume (every particle's KE, PE
+along the whole surface); until the first waves
+reach the damping zone, at x_damping / c_g, what the paddle gave and the waves do not hold,
+W - E, was dissipated. F is summed from the pressures of the particles next to the paddle
+(run/loop.py), so W is only as good as that sum: a loss fraction of a few per cent is at the
+size of its error.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+from ..rundir import RunDir, load_snapshot, load_summary, read_gauges
+from ..sph.kinds import Kind
+from ..waves.theory import group_velocity, wavelength
+from ..workers import map_blocks
+from .stokes import developed_start, profile_curve, reflection_free_end
+
+BINS_PER_WAVELENGTH = 4
+MIN_SNAPSHOTS_PER_PERIOD = 4  #: fewer snapshots than this in a period: no period mean
+
+
+def _snapshot_energies(entries, *, run_dir, summary, edges, m) -> list:
+    """For each snapshot entry: (t, KE per metre and PE per metre in each bin, KE and PE of
+    the whole flume [J/m])."""
+    rho0, g = float(summary["rho0"]), float(summary["g"])
+    out = []
+    for e in entries:
+        snap = load_snapshot(e["path"])
+        fluid = snap["kind"] == Kind.FLUID
+        x, u = snap["pos"][fluid, 0], snap["vel"][fluid]
+        ke_i = 0.5 * m * (u ** 2).sum(axis=1)
+        t, xs, eta, _ = profile_curve(run_dir, summary, e["path"])
+        wet = np.isfinite(eta)
+        pe_i = 0.5 * rho0 * g * eta[wet] ** 2
+        pe_sum, n = np.histogram(xs[wet], edges, weights=pe_i)[0], np.histogram(xs[wet], edges)[0]
+        out.append((t, np.histogram(x, edges, weights=ke_i)[0] / np.diff(edges),
+                    np.where(n > 0, pe_sum / np.maximum(n, 1), 0.0),
+                    float(ke_i.sum()), float(pe_i.sum() * (xs[1] - xs[0]))))
+    return out
+
+
+def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
+    """The energy heights along a flume without beach per whole period, and the paddle's
+    work against the waves' energy; writes summary["wave_energy"] and returns it:
+    {bin_edges [m], periods: [{t: [t0, t1], H_E, H_KE, H_PE: [ratio to H per bin, None
+    where not developed or reflected]}], budget: {t, paddle_work, wave_energy [J/m],
+    lost_fraction, valid_until [s]}, decay_per_m: -d ln H_E / dx from 1 m on} or {note}."""
+    run_dir = Path(run_dir)
+    summary = load_summary(run_dir)
+    wave = summary["wave"]
+    T, d, H = float(wave["T"]), float(wave["d"]), float(wave["H"])
+    rho0, g = float(summary["rho0"]), float(summary["g"])
+    entries = RunDir(run_dir).snapshot_entries(summary)
+    if not entries:
+        return _store(run_dir, {"note": "no snapshots"})
+    first = load_snapshot(entries[0]["path"])
+    x0 = first["pos"][first["kind"] == Kind.FLUID, 0]
+    dx = float(summary["dx"])
+    m = rho0 * float(summary["still_water_level"]) * (x0.max() - x0.min() + dx) / len(x0)
+    x_end = (summary.get("absorber") or {}).get("start") or float(x0.max())
+    # bins a whole number of particle columns wide, from where the kernel no longer reaches
+    # the paddle (the snapshots hold no ghosts: within 2h of it the surface reads low)
+    width = max(1, round(wavelength(T, d) / BINS_PER_WAVELENGTH / dx)) * dx
+    x_first = math.ceil((0.5 * float(wave.get("stroke", 0.0)) + 2 * float(summary["h"])) / dx) * dx
+    edges = np.arange(x_first, float(x_end) + 1e-9, width)
+    rows = map_blocks(partial(_snapshot_energies, run_dir=run_dir, summary=summary,
+                              edges=edges, m=m), entries, workers)
+    t = np.array([r[0] for r in rows])
+    ke, pe = np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
+    energy = np.array([r[3] + r[4] for r in rows])  # the whole flume's
+    centres = 0.5 * (edges[:-1] + edges[1:])
+    developed = np.array([developed_start(x, wave) for x in edges[1:]])
+    reflected = np.array([reflection_free_end(x, summary) for x in edges[1:]])
+
+    def height(energy):  # the height of a linear wave carrying this energy per metre
+        return np.sqrt(8.0 * np.maximum(energy, 0.0) / (rho0 * g)) / H
+
+    periods, budget = [], {"t": [], "paddle_work": [], "wave_energy": []}
+    t_paddle, _, paddle = read_gauges(run_dir / "paddle.csv")
+    power = paddle[:, 2] * paddle[:, 1]  # F U
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t_paddle))])
+    for n in range(int(t[-1] / T) + 1):
+        t0, t1 = n * T, (n + 1) * T
+        sel = (t >= t0 - 1e-9) & (t < t1 - 1e-9)
+        ts = t[sel]
+        if len(ts) < MIN_SNAPSHOTS_PER_PERIOD \
+                or ts[-1] + (ts[-1] - ts[0]) / (len(ts) - 1) < t1 - 1e-6:
+            continue  # too few snapshots, or they stop before the period's end
+        KE, PE = ke[sel].mean(axis=0), pe[sel].mean(axis=0)
+        ok = (developed <= t0 + 1e-9) & (reflected >= t1 - 1e-9)
+        if ok.any():
+            periods.append({"t": [t0, t1], **{
+                name: [float(v) if o else None for v, o in zip(height(e), ok)]
+                for name, e in (("H_E", KE + PE), ("H_KE", 2 * KE), ("H_PE", 2 * PE))}})
+        tm = 0.5 * (t0 + t1)
+        budget["t"].append(tm)
+        budget["paddle_work"].append(float(np.interp(tm, t_paddle, work)))
+        budget["wave_energy"].append(float(energy[sel].mean()))
+    budget["lost_fraction"] = [1.0 - e / w if w > 0 else None
+                               for w, e in zip(budget["paddle_work"], budget["wave_energy"])]
+    budget["valid_until"] = float(x_end) / group_velocity(T, d)
+    block = {"bin_edges": edges.tolist(), "bin_centres": centres.tolist(), "periods": periods,
+             "decay_per_m": _decay_per_m(centres, periods), "budget": budget}
+    return _store(run_dir, block)
+
+
+def _store(run_dir: Path, block: dict) -> dict:
+    RunDir(run_dir).update_summary(wave_energy=block)
+    return block
+
+
+def _decay_per_m(centres, periods, x_from: float = 1.0) -> float | None:
+    """-d ln H_E / dx, least squares through the energy heights of every period's developed,
+    unreflected bins from x_from on (1 m: past the paddle's evanescent zone, as the gauges')."""
+    xs, ys = [], []
+    for p in periods:
+        for x, v in zip(centres, p["H_E"]):
+            if v and x >= x_from:
+                xs.append(x)
+                ys.append(math.log(v))
+    if len(set(xs)) < 2:
+        return None
+    return -float(np.polyfit(xs, ys, 1)[0])
