@@ -42,11 +42,11 @@ def plot_comparison(rows: list[dict], path) -> None:
 
 
 def _against_dx(rows: list[dict], quantity: str) -> dict[str, list[tuple[float, float]]]:
-    """{where: [(dx, value), ...] in order of dx} for one quantity."""
+    """{where: [(dx [mm], value), ...] in order of dx} for one quantity."""
     out: dict[str, list[tuple[float, float]]] = {}
     for r in rows:
         if r["quantity"] == quantity:
-            out.setdefault(r["where"], []).append((float(r["dx"]), float(r["value"])))
+            out.setdefault(r["where"], []).append((1000 * float(r["dx"]), float(r["value"])))
     return {w: sorted(p) for w, p in out.items()}
 
 
@@ -77,7 +77,7 @@ def plot_convergence(rows: list[dict], path) -> None:
     _lines(ax_lead, rows, ("phase lead per m",), "third-order lead per m", 1)
     ax_lead.set_ylabel("phase lead [rad/m]")
     for ax in (ax_h, ax_decay, ax_lead):
-        ax.set_xlabel("dx [m]")
+        ax.set_xlabel("dx [mm]")
         ax.set_xlim(left=0.0)
         ax.grid(alpha=0.3)
     fig.tight_layout()
