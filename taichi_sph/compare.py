@@ -81,8 +81,9 @@ def compare_runs(run_dirs: list[Path], out_dir: Path) -> Path:
         writer.writeheader()
         writer.writerows(rows)
     plot_comparison(rows, out_dir / "comparison.png")
-    scheme = [r[k] for k in SCHEME_KEYS for r in rows[:1]]
-    same = [r for r in rows if [r[k] for k in SCHEME_KEYS] == scheme]
-    if len({r["dx"] for r in same}) > 1:
-        plot_convergence(same, out_dir / "convergence.png")
+    if rows:  # the first run's scheme over dx
+        scheme = [rows[0][k] for k in SCHEME_KEYS]
+        same = [r for r in rows if [r[k] for k in SCHEME_KEYS] == scheme]
+        if len({r["dx"] for r in same}) > 1:
+            plot_convergence(same, out_dir / "convergence.png")
     return table

@@ -12,21 +12,22 @@ paddle's furthest position on, each snapshot gives
   the free surface above still water (``stokes.profile_curve``).
 
 A linear wave carries as much of one as of the other, E = KE + PE = rho g H^2 / 8 per metre
-averaged over a period (docs/references.md 1.9), so over each whole period the bin's
-"energy height" H_E = sqrt(8 <KE + PE> / (rho g)) is the height of the wave that carries
-that energy; its fall along x is the loss, its fall at one x over time a flume that changes,
-and KE against PE (each H_E^2 / 2 in these units) tells a velocity field that has lost
-energy from a surface that has not. A bin counts where waves are developed and unreflected
-over the whole period (``stokes.developed_start``, ``stokes.reflection_free_end``).
+averaged over a period (docs/references.md 1.9), so over each whole period the bin's "energy
+height" H_E = sqrt(8 <KE + PE> / (rho g)) is the height of the wave that carries that
+energy; its fall along x is the loss, its fall at one x over time a flume that changes. The
+same height from each half alone (H_KE from 2 KE, H_PE from 2 PE) tells a velocity field
+that has lost energy from a surface that has not. A bin counts where waves are developed and
+unreflected over the whole period (``stokes.developed_start``,
+``stokes.reflection_free_end``).
 
 The budget: the paddle's work W(t) = int F U dt (paddle.csv), taken at whole periods where
 its hydrostatic part (F0 times a displacement that comes back) and the water's elastic
 energy average out, against the waves' energy in the whole flume (every particle's KE, PE
-along the whole surface); until the first waves
-reach the damping zone, at x_damping / c_g, what the paddle gave and the waves do not hold,
-W - E, was dissipated. F is summed from the pressures of the particles next to the paddle
-(run/loop.py), so W is only as good as that sum: a loss fraction of a few per cent is at the
-size of its error.
+along the whole surface); until the first waves reach the damping zone, at x_damping / c_g,
+what the paddle gave and the waves do not hold, W - E, was dissipated. F is summed from the
+pressures of the particles next to the paddle (surface.wall_force, recorded by run/loop.py),
+so W is only as good as that sum: a loss fraction of a few per cent is at the size of its
+error.
 """
 
 from __future__ import annotations
