@@ -246,15 +246,21 @@ def _pick_snapshot(snapshots, windows):
 
 def profile_curve(run_dir: Path, summary: dict, file: str):
     """eta(x) of the snapshot ``file``: (t, xs, eta, x_hi), x_hi the end of the fluid."""
+    data = load_snapshot(Path(run_dir) / file)
+    return (float(data["t"]), *surface_profile(data, summary))
+
+
+def surface_profile(data: dict, summary: dict):
+    """eta(x) above still water of a loaded snapshot: (xs, eta, x_hi), at most 2,000 points
+    from the paddle's rest position (or the first particle) to x_hi, the end of the fluid."""
     d, dx, h = float(summary["wave"]["d"]), float(summary["dx"]), float(summary["h"])
     swl = summary.get("still_water_level")
     swl = float(d if swl is None else swl)
-    data = load_snapshot(Path(run_dir) / file)
     pos = data["pos"][data["kind"] == Kind.FLUID]
     x_lo, x_hi = max(pos[:, 0].min(), 0.0), pos[:, 0].max()
     spacing = max(dx, (x_hi - x_lo) / 2000)
     xs = np.arange(x_lo, x_hi + 1e-9, spacing)
-    return float(data["t"]), xs, free_surface(pos, dx, xs, h=h) - swl, x_hi
+    return xs, free_surface(pos, dx, xs, h=h) - swl, x_hi
 
 
 def _profile(run_dir: Path, summary: dict, windows):
@@ -335,8 +341,7 @@ def _phase_trend(stokes: dict, wave: dict) -> dict:
     past the evanescent zone) against the third-order amplitude dispersion k - k3(H), H the
     mean measured height there."""
     T, d = float(wave["T"]), float(wave["d"])
-    rows = [r for r in stokes.values() if isinstance(r, dict) and "n_waves" in r
-            and not r.get("near_paddle") and r.get("H_measured")]
+    rows = _far_gauges(stokes)
     if len(rows) < 2:
         return {"note": "fewer than two gauges past the evanescent zone"}
     x = np.array([r["x"] for r in rows])
@@ -360,15 +365,25 @@ def _viscosity(run_dir: Path, summary: dict) -> float | None:
 def _height_decay(stokes: dict, wave: dict, nu: float | None) -> dict:
     """The fraction of its height the wave loses per metre over the gauges past the
     evanescent zone (-d ln H / dx, least squares), beside the viscous share 2 nu k^2 / c_g."""
-    rows = [r for r in stokes.values() if isinstance(r, dict) and "n_waves" in r
-            and not r.get("near_paddle") and r.get("H_measured")]
+    rows = _far_gauges(stokes)
     if len(rows) < 2:
         return {"note": "fewer than two gauges past the evanescent zone"}
-    x = np.array([r["x"] for r in rows])
-    slope = float(np.polyfit(x, np.log([r["H_measured"] for r in rows]), 1)[0])
+    x = [r["x"] for r in rows]
     T, d = float(wave["T"]), float(wave["d"])
     viscous = None if nu is None else 2 * nu * wavenumber(T, d) ** 2 / group_velocity(T, d)
-    return {"gauges_x": x.tolist(), "per_m": -slope, "nu": nu, "viscous_per_m": viscous}
+    return {"gauges_x": x, "per_m": decay_per_metre(x, [r["H_measured"] for r in rows]),
+            "nu": nu, "viscous_per_m": viscous}
+
+
+def decay_per_metre(x, heights) -> float:
+    """-d ln H / dx [1/m], least squares: the fraction of its height a wave loses per metre."""
+    return -float(np.polyfit(np.asarray(x, float), np.log(heights), 1)[0])
+
+
+def _far_gauges(stokes: dict) -> list[dict]:
+    """The gauge results past the paddle's evanescent zone that measured a height."""
+    return [r for r in stokes.values() if isinstance(r, dict) and "n_waves" in r
+            and not r.get("near_paddle") and r.get("H_measured")]
 
 
 def _paddle_power(run_dir: Path, summary: dict, stokes: dict) -> dict:

@@ -9,7 +9,7 @@ paddle's furthest position on, each snapshot gives
   m |u|^2 / 2, divided by the bin's width (m = rho0 times the still water's area over the
   number of fluid particles: every particle has the same mass in a flume without beach);
 * the waves' potential energy per metre, PE = rho0 g eta^2 / 2 averaged over the bin, eta
-  the free surface above still water (``stokes.profile_curve``).
+  the free surface above still water (``stokes.surface_profile``).
 
 A linear wave carries as much of one as of the other, E = KE + PE = rho g H^2 / 8 per metre
 averaged over a period (docs/references.md 1.9), so over each whole period the bin's "energy
@@ -42,13 +42,13 @@ from ..rundir import RunDir, load_snapshot, load_summary, read_gauges
 from ..sph.kinds import Kind
 from ..waves.theory import group_velocity, wavelength
 from ..workers import map_blocks
-from .stokes import developed_start, profile_curve, reflection_free_end
+from .stokes import decay_per_metre, developed_start, reflection_free_end, surface_profile
 
 BINS_PER_WAVELENGTH = 4
 MIN_SNAPSHOTS_PER_PERIOD = 4  #: fewer snapshots than this in a period: no period mean
 
 
-def _snapshot_energies(entries, *, run_dir, summary, edges, m) -> list:
+def _snapshot_energies(entries, *, summary, edges, m) -> list:
     """For each snapshot entry: (t, KE per metre and PE per metre in each bin, KE and PE of
     the whole flume [J/m])."""
     rho0, g = float(summary["rho0"]), float(summary["g"])
@@ -58,11 +58,11 @@ def _snapshot_energies(entries, *, run_dir, summary, edges, m) -> list:
         fluid = snap["kind"] == Kind.FLUID
         x, u = snap["pos"][fluid, 0], snap["vel"][fluid]
         ke_i = 0.5 * m * (u ** 2).sum(axis=1)
-        t, xs, eta, _ = profile_curve(run_dir, summary, e["path"])
+        xs, eta, _ = surface_profile(snap, summary)
         wet = np.isfinite(eta)
         pe_i = 0.5 * rho0 * g * eta[wet] ** 2
         pe_sum, n = np.histogram(xs[wet], edges, weights=pe_i)[0], np.histogram(xs[wet], edges)[0]
-        out.append((t, np.histogram(x, edges, weights=ke_i)[0] / np.diff(edges),
+        out.append((float(snap["t"]), np.histogram(x, edges, weights=ke_i)[0] / np.diff(edges),
                     np.where(n > 0, pe_sum / np.maximum(n, 1), 0.0),
                     float(ke_i.sum()), float(pe_i.sum() * (xs[1] - xs[0]))))
     return out
@@ -92,8 +92,8 @@ def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
     width = max(1, round(wavelength(T, d) / BINS_PER_WAVELENGTH / dx)) * dx
     x_first = math.ceil((0.5 * float(wave.get("stroke", 0.0)) + 2 * float(summary["h"])) / dx) * dx
     edges = np.arange(x_first, float(x_end) + 1e-9, width)
-    rows = map_blocks(partial(_snapshot_energies, run_dir=run_dir, summary=summary,
-                              edges=edges, m=m), entries, workers)
+    rows = map_blocks(partial(_snapshot_energies, summary=summary, edges=edges, m=m), entries,
+                      workers)
     t = np.array([r[0] for r in rows])
     ke, pe = np.array([r[1] for r in rows]), np.array([r[2] for r in rows])
     energy = np.array([r[3] + r[4] for r in rows])  # the whole flume's
@@ -141,12 +141,7 @@ def _store(run_dir: Path, block: dict) -> dict:
 def _decay_per_m(centres, periods, x_from: float = 1.0) -> float | None:
     """-d ln H_E / dx, least squares through the energy heights of every period's developed,
     unreflected bins from x_from on (1 m: past the paddle's evanescent zone, as the gauges')."""
-    xs, ys = [], []
-    for p in periods:
-        for x, v in zip(centres, p["H_E"]):
-            if v and x >= x_from:
-                xs.append(x)
-                ys.append(math.log(v))
-    if len(set(xs)) < 2:
+    pts = [(x, v) for p in periods for x, v in zip(centres, p["H_E"]) if v and x >= x_from]
+    if len({x for x, _ in pts}) < 2:
         return None
-    return -float(np.polyfit(xs, ys, 1)[0])
+    return decay_per_metre(*zip(*pts))
