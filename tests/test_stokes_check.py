@@ -25,6 +25,7 @@ from taichi_sph.viz.stokes_plot import plot_stokes
 from taichi_sph.waves.theory import (
     angular_frequency,
     group_velocity,
+    piston_near_field,
     stokes2_amplitudes,
     stokes2_eta,
     third_order_wavenumber,
@@ -183,6 +184,22 @@ def test_analyze_run_recovers_known_wave(analysed):
     # stored in summary.json as returned, beside the keys that were there
     summary = load_summary(path)
     assert summary["stokes"] == stokes and summary["wave"] == WAVE
+
+
+def test_near_paddle_gauge_beside_wavemaker_theory(tmp_path):
+    """A gauge inside the evanescent zone (0.2 m < 2.5 d) is flagged near_paddle and carries
+    linear wavemaker theory's first harmonic there, the paddle's modes included
+    (waves.theory.piston_near_field: 1.098 H/2 at 0.2 m, lag 0.027 rad); one past it does not,
+    and only the far one enters the height decay."""
+    make_run(tmp_path, gauge_x=(0.2, 1.0, 2.0))
+    stokes = analyze_run(tmp_path)
+    near, far = stokes["g1"], stokes["g2"]
+    gain, lag = piston_near_field(T, D, 0.2)
+    assert near["near_paddle"] and near["a1_near_field"] == pytest.approx(gain * near["a1_theory"])
+    assert near["phase_lag_near_field_rad"] == pytest.approx(lag)
+    assert gain == pytest.approx(1.098, abs=1e-3)
+    assert "near_paddle" not in far and "a1_near_field" not in far
+    assert stokes["height_decay"]["gauges_x"] == [1.0, 2.0]
 
 
 def test_short_window_is_flagged(analysed):

@@ -88,6 +88,12 @@ def test_linear_wave_energy_is_its_height(steady):
         values = [v for p in block["periods"] for v in p[name] if v is not None]
         assert np.allclose(values, 1.0, atol=0.01), (name, values)
     assert abs(block["decay_per_m"]) < 0.01
+    # beside them, what linear wavemaker theory puts in each bin for the target stroke: the
+    # paddle's evanescent modes in the first bins, the wave alone from 0.8 m on (1e-3)
+    lin = np.array(block["H_E_linear"])
+    centres = np.array(block["bin_centres"])
+    assert len(lin) == len(centres) and lin[0] > 1.05
+    assert np.allclose(lin[centres > 0.8], 1.0, atol=1e-3)
 
 
 def test_budget_is_the_paddles_work_less_the_waves_energy(steady):

@@ -305,6 +305,32 @@ def test_piston_evanescent_gain_limits():
         wt.piston_evanescent_gain(T, d, -0.1)
 
 
+def test_piston_near_field_and_its_energy():
+    """Linear wavemaker theory in front of a piston (docs/references.md 1.5): (1) far from the
+    paddle (5 d) only the propagating wave is left: gain 1 and no lag within 1e-5, energy heights
+    1 within 1e-5 and equipartition; (2) the surface's first harmonic computed two independent
+    ways agrees: the closed-form mode sum (piston_near_field) and the numerical projection of
+    the paddle's velocity on the depth functions (H_PE of piston_energy_heights) within 1e-5 at
+    0.1-0.6 m (quadrature error of 2,001 levels: 1e-7); (3) the modes lie in quadrature with the
+    wave at the paddle but turn with k x: at 0.2 m (T = 0.8 s, d = 0.4 m, k x = 1.27 rad) they
+    add to it, gain 1.098, the value the Stokes case's gauge there is judged by; (4) the near
+    field holds more kinetic than potential energy (its velocity decays with depth faster than a
+    wave's: KE > PE at 0.1 m by over 5 %)."""
+    T, d = 0.8, 0.4
+    gain, lag = wt.piston_near_field(T, d, 5 * d)
+    assert gain == pytest.approx(1.0, abs=1e-5) and abs(lag) < 1e-5
+    far = wt.piston_energy_heights(T, d, [5 * d])
+    assert np.allclose(far, 1.0, atol=1e-5)
+    xs = [0.1, 0.2, 0.4, 0.6]
+    _, H_KE, H_PE = wt.piston_energy_heights(T, d, xs)
+    for x, h_pe in zip(xs, H_PE):
+        assert h_pe == pytest.approx(wt.piston_near_field(T, d, x)[0], abs=1e-5)
+    assert wt.piston_near_field(T, d, 0.2)[0] == pytest.approx(1.098, abs=1e-3)
+    assert H_KE[0] ** 2 > 1.05 * H_PE[0] ** 2
+    with pytest.raises(ValueError, match="x must be > 0"):
+        wt.piston_energy_heights(T, d, [0.0])
+
+
 def test_third_order_wavenumber_limits():
     """The third-order wavenumber tends to the linear one as H -> 0 (to the bisection's
     round-off, 1e-9 relative), and in deep water (kd = 25) it solves sigma^2 = g k (1 + k^2 a^2),

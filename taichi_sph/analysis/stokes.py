@@ -76,6 +76,7 @@ from ..sph.kinds import Kind
 from ..waves.theory import (
     angular_frequency,
     group_velocity,
+    piston_near_field,
     reflected_return_time,
     stokes2_amplitudes,
     stokes2_eta,
@@ -301,7 +302,10 @@ def analyze_run(run_dir) -> dict:
     absorber), gauges.csv, the chosen snapshot, paddle.csv and case.toml where there are.
     Returns the ``stokes`` dict stored in summary.json: per gauge name {x, t_window, n_waves,
     H_measured, H_theory, ratio, a1, a1_theory, a2, a2_theory, phase_lag_rad, phase2_lag_rad,
-    eta_mean, T_measured} in m, s, rad (or {x, note} when the window is too short), "profile"
+    eta_mean, T_measured; near the paddle also near_paddle, a1_near_field and
+    phase_lag_near_field_rad, linear wavemaker theory's first harmonic there with the
+    evanescent modes, waves.theory.piston_near_field} in m, s, rad (or {x, note} when the
+    window is too short), "profile"
     {t, file, x_window, rms_error, H_ratio}, "phase_trend" {gauges_x, lead_per_m,
     lead_per_m_third_order, H_mean} [rad/m], "height_decay" {gauges_x, per_m, nu,
     viscous_per_m} [1/m, m^2/s] and, with paddle.csv, "paddle". Raises ValueError for a run
@@ -327,6 +331,8 @@ def analyze_run(run_dir) -> dict:
             windows.append(res["t_window"])
             if x < EVANESCENT_DEPTHS * float(wave["d"]):
                 res["near_paddle"] = True  # the paddle's evanescent modes are still there
+                gain, lag = piston_near_field(float(wave["T"]), float(wave["d"]), x)
+                res["a1_near_field"], res["phase_lag_near_field_rad"] = gain * res["a1_theory"], lag
     stokes["profile"] = _profile(run_dir, summary, windows)
     stokes["phase_trend"] = _phase_trend(stokes, wave)
     stokes["height_decay"] = _height_decay(stokes, wave, _viscosity(run_dir, summary))

@@ -40,7 +40,7 @@ import numpy as np
 
 from ..rundir import RunDir, load_snapshot, load_summary, read_gauges
 from ..sph.kinds import Kind
-from ..waves.theory import group_velocity, wavelength
+from ..waves.theory import group_velocity, piston_energy_heights, wavelength
 from ..workers import map_blocks
 from .stokes import decay_per_metre, developed_start, reflection_free_end, surface_profile
 
@@ -71,7 +71,8 @@ def _snapshot_energies(entries, *, summary, edges, m) -> list:
 def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
     """The energy heights along a flume without beach per whole period, and the paddle's
     work against the waves' energy; writes summary["wave_energy"] and returns it:
-    {bin_edges [m], periods: [{t: [t0, t1], H_E, H_KE, H_PE: [ratio to H per bin, None
+    {bin_edges [m], bin_centres [m], H_E_linear [per bin: linear wavemaker theory's, the
+    evanescent modes included], periods: [{t: [t0, t1], H_E, H_KE, H_PE: [ratio to H per bin, None
     where not developed or reflected]}], budget: {t, paddle_work, wave_energy [J/m],
     lost_fraction, valid_until [s]}, decay_per_m: -d ln H_E / dx from 1 m on} or {note}."""
     run_dir = Path(run_dir)
@@ -128,9 +129,21 @@ def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
     budget["lost_fraction"] = [1.0 - e / w if w > 0 else None
                                for w, e in zip(budget["paddle_work"], budget["wave_energy"])]
     budget["valid_until"] = float(x_end) / group_velocity(T, d)
-    block = {"bin_edges": edges.tolist(), "bin_centres": centres.tolist(), "periods": periods,
+    block = {"bin_edges": edges.tolist(), "bin_centres": centres.tolist(),
+             "H_E_linear": _linear_energy_heights(edges, T, d), "periods": periods,
              "decay_per_m": _decay_per_m(centres, periods), "budget": budget}
     return _store(run_dir, block)
+
+
+def _linear_energy_heights(edges, T, d, points_per_bin: int = 16) -> list:
+    """Each bin's energy height by linear wavemaker theory, the propagating wave and the
+    paddle's evanescent modes (waves.theory.piston_energy_heights), the energy averaged over
+    the bin at points_per_bin midpoints: what a lossless flume holds for the target stroke."""
+    edges = np.asarray(edges, float)
+    frac = (np.arange(points_per_bin) + 0.5) / points_per_bin
+    x = edges[:-1, None] + frac * np.diff(edges)[:, None]
+    H_E = piston_energy_heights(T, d, x.ravel())[0].reshape(x.shape)
+    return np.sqrt((H_E ** 2).mean(axis=1)).tolist()
 
 
 def _store(run_dir: Path, block: dict) -> dict:

@@ -26,6 +26,8 @@ def plot_energy(run_dir) -> Path:
         h = np.array([np.nan if v is None else v for v in p["H_E"]])
         ax_h.plot(x, h, marker="o", ms=3, color=c, lw=1, label=f"{p['t'][0]:.1f}-{p['t'][1]:.1f} s")
     ax_h.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax_h.plot(x, block["H_E_linear"], color="k", lw=1.2, ls=":",
+              label="linear wavemaker theory (evanescent modes included)")
     ax_h.axhspan(0.95, 1.05, color="0.92", zorder=0)
     decay = block.get("decay_per_m")
     ax_h.set_title("energy height sqrt(8 E / rho g) / H, per period"

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from ..analysis.stokes import profile_curve
 from ..rundir import load_summary, read_gauges
-from ..waves.theory import stokes2_eta
+from ..waves.theory import biesel_height_to_stroke, piston_evanescent_gain, stokes2_eta, wavenumber
 from .style import save_figure
 
 
@@ -34,10 +34,17 @@ def _gauge_panel(ax, g, res, t, eta, T, d, H):
     ax.plot(tw, ew, color="tab:blue", lw=1.2, label="SPH")
     ax.plot(ts, stokes2_eta(g["x"], ts, H, T, d), color="k", ls="--", lw=1.0,
             label="Stokes II")
+    near = ""
+    if "a1_near_field" in res:  # the paddle's evanescent modes, eta_E = G(x) X(t)
+        half_stroke = 0.5 * H / biesel_height_to_stroke(wavenumber(T, d), d)
+        modes = piston_evanescent_gain(T, d, g["x"]) * half_stroke * np.sin(2 * np.pi * ts / T)
+        ax.plot(ts, stokes2_eta(g["x"], ts, H, T, d) + modes, color="tab:red", ls=":", lw=1.0,
+                label="with the paddle's evanescent modes")
+        near = f",  a1 / near-field theory = {res['a1'] / res['a1_near_field']:.3f}"
     ax.set_title(f"{g['name']}  x = {g['x']:.2f} m:  H/H_th = "
                  f"{_fmt(res['ratio'], 1, '.3f')},  phase lag = "
                  f"{res['phase_lag_rad']:+.3f} rad,  T = "
-                 f"{_fmt(res['T_measured'], 1, '.3f')} s", fontsize=9)
+                 f"{_fmt(res['T_measured'], 1, '.3f')} s{near}", fontsize=9)
 
 
 def _profile_panel(ax, run_dir, summary, prof, T, d, H):

@@ -28,8 +28,9 @@ Sources (section numbers refer to docs/references.md):
   than the linear one of the same period.
 * Linear shoaling coefficient Ks = sqrt(c0 / (2 cg)) (docs/references.md 1.4, after
   ``surfpy/tools.py``).
-* Evanescent modes sigma^2 = -g k_n tan(k_n d) and the surface elevation they make in front
-  of a piston (linear wavemaker theory, docs/references.md 1.5).
+* Evanescent modes sigma^2 = -g k_n tan(k_n d), the surface elevation they make in front
+  of a piston, with the propagating wave, and the energy they hold (linear wavemaker theory,
+  docs/references.md 1.5).
 * Ursell number H L^2 / d^3 (docs/references.md 1.2).
 * Miche (1944) limiting wave height H_max = 0.142 L tanh(kd): standard
   textbook steepness limit (e.g. Dean & Dalrymple, *Water Wave Mechanics for
@@ -327,6 +328,59 @@ def piston_evanescent_gain(T, d, x, n_modes=200, g=G):
         c = 2.0 * math.sin(2.0 * kn * d) / (kn * (2.0 * kn * d + math.sin(2.0 * kn * d)))
         total += c * math.exp(-kn * x)
     return -sigma ** 2 / g * total
+
+
+def piston_near_field(T, d, x, n_modes=200, g=G):
+    """The first harmonic of the surface a distance x [m] in front of a piston by linear
+    wavemaker theory, the propagating wave and the evanescent modes together, against the
+    propagating wave alone: (gain, lag) with gain = |amplitude| / (H/2) and lag [rad] its
+    phase behind k x, in the convention of analysis.stokes (positive: later than theory).
+
+    With X(t) = (S/2) sin(sigma t) the propagating wave is (H/2) cos(sigma t - k x) and the
+    modes add G(x) (S/2) sin(sigma t) (``piston_evanescent_gain``), so in complex amplitudes
+    eta / (H/2) = exp(-i k x) - i G(x) / m1 (docs/references.md 1.5). The modes are in
+    quadrature with the wave at the paddle only; the wave's phase turns by k x while they
+    decay, so at k x near pi/2 they add to it (T = 0.8 s, d = 0.4 m: gain 1.098 at 0.2 m).
+    """
+    k = wavenumber(T, d, g)
+    A = complex(math.cos(k * x), -math.sin(k * x)) \
+        - 1j * piston_evanescent_gain(T, d, x, n_modes, g) / biesel_height_to_stroke(k, d)
+    return abs(A), math.remainder(-math.atan2(A.imag, A.real) - k * x, 2.0 * math.pi)
+
+
+def piston_energy_heights(T, d, x, n_modes=80, n_z=2001, g=G):
+    """The waves' energy per metre of flume at distances x [m] (array) in front of a piston,
+    period-averaged, by linear wavemaker theory (propagating wave plus evanescent modes), as
+    energy heights against the propagating wave's E0 = rho g H^2 / 8: (H_E, H_KE, H_PE) arrays,
+    H_E = sqrt(E / E0), H_KE = sqrt(KE / (E0/2)), H_PE = sqrt(PE / (E0/2)) (the measures of
+    analysis.wave_energy; all 1 for the propagating wave alone).
+
+    The potential phi = sum_n a_n f_n(z) exp(i kappa_n x) (docs/references.md 1.5: f_0 =
+    cosh k(z+d), kappa_0 = k; f_n = cos k_n(z+d), kappa_n = i k_n), a_n from projecting the
+    paddle's uniform velocity on the orthogonal f_n; KE = (rho/4) int |grad phi|^2 dz by the
+    trapezoid rule on n_z levels, PE = (rho g / 4) |eta|^2. x must be > 0: the modes' sum for
+    the velocity converges as exp(-k_n x), slowly at the paddle itself (n_modes = 80 holds
+    1e-4 from x = 0.02 d).
+    """
+    x = np.atleast_1d(np.asarray(x, float))
+    if np.any(x <= 0.0):
+        raise ValueError("x must be > 0: the modes' velocity sum does not converge at the paddle")
+    sigma, k = angular_frequency(T), wavenumber(T, d, g)
+    z = np.linspace(-float(d), 0.0, n_z)
+    kn = np.array([evanescent_wavenumber(T, d, g, n) for n in range(1, n_modes + 1)])
+    kappa = np.concatenate([[k], 1j * kn])
+    f = np.vstack([np.cosh(k * (z + d)), np.cos(kn[:, None] * (z + d))])
+    fz = np.vstack([k * np.sinh(k * (z + d)), -kn[:, None] * np.sin(kn[:, None] * (z + d))])
+    U0 = 0.5 * sigma  # per metre of half-stroke S/2: everything below is relative
+    a = U0 * np.trapezoid(f, z, axis=1) / np.trapezoid(f * f, z, axis=1) / (1j * kappa)
+    e = np.exp(1j * np.outer(x, kappa)) * a  # (x, mode)
+    phi_x, phi_z = (1j * kappa * e) @ f, e @ fz
+    eta = (1j * sigma / g) * (e @ f[:, -1])
+    half_H = 0.5 * biesel_height_to_stroke(k, d)  # the propagating wave's H/2 per S/2
+    E0_half = g * half_H ** 2 / 4  # (rho = 1) E0 / 2 = rho g (H/2)^2 / 4
+    KE = 0.25 * np.trapezoid(np.abs(phi_x) ** 2 + np.abs(phi_z) ** 2, z, axis=1)
+    PE = 0.25 * g * np.abs(eta) ** 2
+    return np.sqrt((KE + PE) / (2 * E0_half)), np.sqrt(KE / E0_half), np.sqrt(PE / E0_half)
 
 
 def third_order_wavenumber(H, T, d, g=G):
