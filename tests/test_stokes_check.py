@@ -189,8 +189,8 @@ def test_analyze_run_recovers_known_wave(analysed):
 def test_near_paddle_gauge_beside_wavemaker_theory(tmp_path):
     """A gauge inside the evanescent zone (0.2 m < 2.5 d) is flagged near_paddle and carries
     linear wavemaker theory's first harmonic there, the paddle's modes included
-    (waves.theory.piston_near_field: 1.098 H/2 at 0.2 m, lag 0.027 rad); one past it does not,
-    and only the far one enters the height decay."""
+    (waves.theory.piston_near_field: 1.098 H/2 at 0.2 m, lag 0.027 rad); those past it do not,
+    and only they enter the height decay."""
     make_run(tmp_path, gauge_x=(0.2, 1.0, 2.0))
     stokes = analyze_run(tmp_path)
     near, far = stokes["g1"], stokes["g2"]
@@ -200,6 +200,7 @@ def test_near_paddle_gauge_beside_wavemaker_theory(tmp_path):
     assert gain == pytest.approx(1.098, abs=1e-3)
     assert "near_paddle" not in far and "a1_near_field" not in far
     assert stokes["height_decay"]["gauges_x"] == [1.0, 2.0]
+    assert plot_stokes(tmp_path).stat().st_size > 0  # draws the near-field theory at g1
 
 
 def test_short_window_is_flagged(analysed):
