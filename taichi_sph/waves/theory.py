@@ -359,8 +359,8 @@ def piston_energy_heights(T, d, x, n_modes=80, n_z=2001, g=G):
     cosh k(z+d), kappa_0 = k; f_n = cos k_n(z+d), kappa_n = i k_n), a_n from projecting the
     paddle's uniform velocity on the orthogonal f_n; KE = (rho/4) int |grad phi|^2 dz by the
     trapezoid rule on n_z levels, PE = (rho g / 4) |eta|^2. x must be > 0: the modes' sum for
-    the velocity converges as exp(-k_n x), slowly at the paddle itself (n_modes = 80 holds
-    1e-4 from x = 0.02 d).
+    the velocity converges as exp(-k_n x), slowly at the paddle itself (the defaults against
+    400 modes on 8,001 levels: 4e-7 from x = 0.02 d, T = 0.8 s, d = 0.4 m).
     """
     x = np.atleast_1d(np.asarray(x, float))
     if np.any(x <= 0.0):
