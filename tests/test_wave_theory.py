@@ -315,7 +315,8 @@ def test_piston_near_field_and_its_energy():
     wave at the paddle but turn with k x: at 0.2 m (T = 0.8 s, d = 0.4 m, k x = 1.27 rad) they
     add to it, gain 1.098, the value the Stokes case's gauge there is judged by; (4) the near
     field holds more kinetic than potential energy (its velocity decays with depth faster than a
-    wave's: KE > PE at 0.1 m by over 5 %)."""
+    wave's: KE > PE at 0.1 m by over 5 %); (5) the modes' elevation in time
+    (piston_evanescent_eta) added to the wave has the gain's amplitude (1e-6: sampling)."""
     T, d = 0.8, 0.4
     gain, lag = wt.piston_near_field(T, d, 5 * d)
     assert gain == pytest.approx(1.0, abs=1e-5) and abs(lag) < 1e-5
@@ -326,6 +327,12 @@ def test_piston_near_field_and_its_energy():
     for x, h_pe in zip(xs, H_PE):
         assert h_pe == pytest.approx(wt.piston_near_field(T, d, x)[0], abs=1e-5)
     assert wt.piston_near_field(T, d, 0.2)[0] == pytest.approx(1.098, abs=1e-3)
+    # the same modes in time (piston_evanescent_eta) added to the wave give that amplitude
+    H, k, t = 0.08, wt.wavenumber(T, d), np.linspace(0.0, T, 4001)
+    total = 0.5 * H * np.cos(wt.angular_frequency(T) * t - k * 0.2) \
+        + wt.piston_evanescent_eta(0.2, t, H, T, d)
+    assert 0.5 * (total.max() - total.min()) / (0.5 * H) == pytest.approx(
+        wt.piston_near_field(T, d, 0.2)[0], rel=1e-6)
     assert H_KE[0] ** 2 > 1.05 * H_PE[0] ** 2
     with pytest.raises(ValueError, match="x must be > 0"):
         wt.piston_energy_heights(T, d, [0.0])

@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 
 from ..analysis.stokes import profile_curve
 from ..rundir import load_summary, read_gauges
-from ..waves.theory import biesel_height_to_stroke, piston_evanescent_gain, stokes2_eta, wavenumber
+from ..waves.theory import piston_evanescent_eta, stokes2_eta
 from .style import save_figure
 
 
@@ -35,11 +35,9 @@ def _gauge_panel(ax, g, res, t, eta, T, d, H):
     ax.plot(ts, stokes2_eta(g["x"], ts, H, T, d), color="k", ls="--", lw=1.0,
             label="Stokes II")
     near = ""
-    if "a1_near_field" in res:  # the paddle's evanescent modes, eta_E = G(x) X(t)
-        half_stroke = 0.5 * H / biesel_height_to_stroke(wavenumber(T, d), d)
-        modes = piston_evanescent_gain(T, d, g["x"]) * half_stroke * np.sin(2 * np.pi * ts / T)
-        ax.plot(ts, stokes2_eta(g["x"], ts, H, T, d) + modes, color="tab:red", ls=":", lw=1.0,
-                label="with the paddle's evanescent modes")
+    if "a1_near_field" in res:
+        ax.plot(ts, stokes2_eta(g["x"], ts, H, T, d) + piston_evanescent_eta(g["x"], ts, H, T, d),
+                color="tab:red", ls=":", lw=1.0, label="with the paddle's evanescent modes")
         near = f",  a1 / near-field theory = {res['a1'] / res['a1_near_field']:.3f}"
     ax.set_title(f"{g['name']}  x = {g['x']:.2f} m:  H/H_th = "
                  f"{_fmt(res['ratio'], 1, '.3f')},  phase lag = "

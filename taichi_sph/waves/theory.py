@@ -330,6 +330,16 @@ def piston_evanescent_gain(T, d, x, n_modes=200, g=G):
     return -sigma ** 2 / g * total
 
 
+def piston_evanescent_eta(x, t, H, T, d, g=G):
+    """The surface elevation [m] the evanescent modes make a distance x [m] in front of a piston
+    driven for a wave of height H [m]: G(x) X(t) with X(t) = (S/2) sin(sigma t), S = H / m1
+    (``piston_evanescent_gain``; the propagating wave is stokes2_eta's). t [s], numpy arrays
+    allowed."""
+    half_stroke = 0.5 * float(H) / biesel_height_to_stroke(wavenumber(T, d, g), d)
+    return piston_evanescent_gain(T, d, x, g=g) * half_stroke \
+        * np.sin(angular_frequency(T) * np.asarray(t, float))
+
+
 def piston_near_field(T, d, x, n_modes=200, g=G):
     """The first harmonic of the surface a distance x [m] in front of a piston by linear
     wavemaker theory, the propagating wave and the evanescent modes together, against the
