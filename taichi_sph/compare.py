@@ -62,7 +62,9 @@ def comparison_rows(run_dirs: list[Path]) -> list[dict]:
             if block.get("gauges_x"):
                 x = block["gauges_x"]
                 add(quantity, f"{min(x):g}-{max(x):g} m", block.get(key))
-        add("energy decay per m", "from 1 m", (summary.get("wave_energy") or {}).get("decay_per_m"))
+        energy = summary.get("wave_energy") or {}
+        add("energy decay per m", "from 1 m", energy.get("decay_per_m"))
+        add("flux decay per m", "from 1 m", energy.get("flux_decay_per_m"))
     return rows
 
 

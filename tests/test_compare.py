@@ -57,7 +57,7 @@ def test_compare_draws_convergence_of_one_scheme(tmp_path):
                                       "lead_per_m_third_order": 0.3}
         s["stokes"]["height_decay"] = {"gauges_x": [1.0, 3.0], "per_m": 0.04,
                                        "viscous_per_m": 0.012}
-        s["wave_energy"] = {"decay_per_m": 0.03}
+        s["wave_energy"] = {"decay_per_m": 0.03, "flux_decay_per_m": 0.02}
         rd.write_summary(s)
     assert main(["compare", str(tmp_path / "coarse"), "--out", str(tmp_path / "one")]) == 0
     assert not (tmp_path / "one" / "convergence.png").exists()
@@ -71,3 +71,4 @@ def test_compare_draws_convergence_of_one_scheme(tmp_path):
     assert got[("coarse", "height decay per m", "1-3 m")] == 0.04
     assert got[("coarse", "viscous decay per m", "1-3 m")] == 0.012
     assert got[("fine", "energy decay per m", "from 1 m")] == 0.03
+    assert got[("fine", "flux decay per m", "from 1 m")] == 0.02

@@ -10,6 +10,9 @@ still water and the surface, whose energy averages out at third order and leaves
 relative size (k a)^2 = 0.4 %; the lattice's sampling of u^2, (k dx)^2 / 24 = 2e-4; the
 surface read from the kernel sum, whose width smooths the crests and troughs a little. Measured:
 the kinetic half 0.16 % high, the potential half 0.4 % low. So 1 % on the energy heights.
+The energy flux of the same wave is E c_g (docs/references.md 1.9); the water above still
+water adds to the particles' sum at fourth order, relative size (k a)^2 times the depth
+factors: measured, the flux height 0.44 % high. So 1 % on it too.
 """
 
 import math
@@ -20,7 +23,7 @@ import pytest
 from taichi_sph.analysis.wave_energy import analyze_wave_energy
 from taichi_sph.rundir import RunDir
 from taichi_sph.viz.energy_plot import plot_energy
-from taichi_sph.waves.theory import angular_frequency, wavelength, wavenumber
+from taichi_sph.waves.theory import angular_frequency, group_velocity, wavelength, wavenumber
 
 H, T, D = 0.02, 0.8, 0.4
 DX, LENGTH = 0.01, 3.0
@@ -31,7 +34,8 @@ POWER = 5.0  # the paddle's constant power in the synthetic paddle.csv [W/m]
 
 def state(t, beta):
     """Particles under eta = a(x) cos(kx - sigma t), a(x) = (H/2) exp(-beta x), with the
-    wave's linear velocities (a(x) varies slowly: the local linear field), over a row of wall
+    wave's linear velocities and pressure, hydrostatic plus the dynamic rho g a cosh ky /
+    cosh kd cos(kx - sigma t) (a(x) varies slowly: the local linear field), over a row of wall
     particles below the bed."""
     xs = np.arange(DX / 2, LENGTH, DX)
     a = 0.5 * H * np.exp(-beta * xs)
@@ -42,10 +46,12 @@ def state(t, beta):
     phase = K * pos[:, 0] - SIGMA * t
     vel = np.column_stack([amp * np.cosh(K * pos[:, 1]) * np.cos(phase),
                            amp * np.sinh(K * pos[:, 1]) * np.sin(phase)])
+    p = 1000.0 * 9.81 * (D - pos[:, 1] + amp * math.tanh(K * D) / SIGMA * np.cosh(K * pos[:, 1])
+                         * np.cos(phase))
     wall = np.column_stack([xs, np.full(len(xs), -DX / 2)])
     n = len(pos)
     return {"pos": np.vstack([pos, wall]), "vel": np.vstack([vel, np.zeros_like(wall)]),
-            "rho": np.full(n + len(xs), 1000.0), "p": np.zeros(n + len(xs)),
+            "rho": np.full(n + len(xs), 1000.0), "p": np.r_[p, np.zeros(len(xs))],
             "kind": np.r_[np.zeros(n, int), np.ones(len(xs), int)]}
 
 
@@ -75,8 +81,9 @@ def steady(tmp_path_factory):
 
 def test_linear_wave_energy_is_its_height(steady):
     """Over each whole period every developed bin's energy height is H, its kinetic and
-    potential halves each alone too (equipartition), within 1 % (module docstring); bins the
-    developed train has not reached yet (developed_start) are left out."""
+    potential halves each alone too (equipartition), and so is the height its energy flux
+    carries (flux = E c_g), within 1 % (module docstring); bins the developed train has not
+    reached yet (developed_start) are left out."""
     _, block = steady
     assert [p["t"] for p in block["periods"]] == [pytest.approx([7.2, 8.0]),
                                                   pytest.approx([8.0, 8.8])]
@@ -84,7 +91,7 @@ def test_linear_wave_energy_is_its_height(steady):
     counted = [i for i, v in enumerate(first["H_E"]) if v is not None]
     x_front = (7.2 - 5 * T) * 0.655  # developed waves reach about 2.1 m at 7.2 s
     assert block["bin_edges"][counted[-1] + 1] == pytest.approx(x_front, abs=0.25)
-    for name in ("H_E", "H_KE", "H_PE"):
+    for name in ("H_E", "H_KE", "H_PE", "H_F"):
         values = [v for p in block["periods"] for v in p[name] if v is not None]
         assert np.allclose(values, 1.0, atol=0.01), (name, values)
     assert abs(block["decay_per_m"]) < 0.01
@@ -113,8 +120,20 @@ def test_budget_is_the_paddles_work_less_the_waves_energy(steady):
 
 def test_decay_along_the_flume(tmp_path):
     """A wave whose amplitude falls as exp(-0.05 x) loses 0.05 of its energy height per metre
-    from 1 m on (an undamped wave gives 4e-8 1/m: its bins' errors are all alike; 5e-3 allowed
-    against the 2-5e-2 1/m the flume runs lose)."""
+    from 1 m on, and of its flux height too (an undamped wave gives 4e-8 1/m: its bins' errors
+    are all alike; 5e-3 allowed against the 2-5e-2 1/m the flume runs lose). The stretch's
+    budget: a steady wave gains nothing from one whole period to the next, while the flux in
+    at its start less the flux out at its end, E c_g (exp(-2 beta x_a) - exp(-2 beta x_b)), is
+    what a real flume would have dissipated there; within 3 % (measured 1.5 % high: the flux
+    height's 0.44 %, twice, and the bins' means of the exponential)."""
     make_run(tmp_path, beta=0.05)
-    assert analyze_wave_energy(tmp_path, workers=1)["decay_per_m"] == pytest.approx(0.05,
-                                                                                   abs=5e-3)
+    block = analyze_wave_energy(tmp_path, workers=1)
+    assert block["decay_per_m"] == pytest.approx(0.05, abs=5e-3)
+    assert block["flux_decay_per_m"] == pytest.approx(0.05, abs=5e-3)
+    stretch = block["stretch"]
+    (x_a, x_b), (t0, t1) = stretch["x"], (stretch["t"][0], stretch["t"][-1])
+    assert x_a == pytest.approx(1.0, abs=0.125) and t1 - t0 == pytest.approx(T)
+    flux = 1000.0 * 9.81 * H**2 / 8 * group_velocity(T, D)
+    assert stretch["net_inflow"][-1] == pytest.approx(
+        flux * (math.exp(-0.1 * x_a) - math.exp(-0.1 * x_b)) * (t1 - t0), rel=0.03)
+    assert abs(stretch["gained"][-1]) < 1e-3 * stretch["net_inflow"][-1]

@@ -1,6 +1,6 @@
 """energy.png: the waves' energy height along the flume, one line per whole period (later
-periods darker), and the paddle's work against the waves' energy in the flume. Reads
-summary.json's ``wave_energy`` (``analysis.wave_energy``)."""
+periods darker), with the height its energy flux carries, and the paddle's work against the
+waves' energy in the flume. Reads summary.json's ``wave_energy`` (``analysis.wave_energy``)."""
 
 from __future__ import annotations
 
@@ -25,14 +25,19 @@ def plot_energy(run_dir) -> Path:
     for p, c in zip(periods, colours):
         h = np.array([np.nan if v is None else v for v in p["H_E"]])
         ax_h.plot(x, h, marker="o", ms=3, color=c, lw=1, label=f"{p['t'][0]:.1f}-{p['t'][1]:.1f} s")
+        if "H_F" in p:  # runs analysed before 2026-12-22 have no flux heights
+            f = np.array([np.nan if v is None else v for v in p["H_F"]])
+            ax_h.plot(x, f, color=c, lw=0.8, ls="--")
     ax_h.axhline(1.0, color="k", lw=0.8, ls="--")
     ax_h.plot(x, block["H_E_linear"], color="k", lw=1.2, ls=":",
               label="linear wavemaker theory (evanescent modes included)")
     ax_h.axhspan(0.95, 1.05, color="0.92", zorder=0)
-    decay = block.get("decay_per_m")
-    ax_h.set_title("energy height sqrt(8 E / rho g) / H, per period"
-                   + ("" if decay is None else f"; decay from 1 m {100 * decay:.1f} %/m"),
-                   fontsize=9)
+    decays = [f"{name} {100 * block[key]:.1f} %/m"
+              for name, key in (("energy", "decay_per_m"), ("flux", "flux_decay_per_m"))
+              if block.get(key) is not None]
+    ax_h.set_title("energy height sqrt(8 E / rho g) / H (dots), flux height sqrt(8 F / rho g c_g)"
+                   " / H (dashed), per period"
+                   + (f"\ndecay from 1 m: {', '.join(decays)}" if decays else ""), fontsize=9)
     ax_h.set_xlabel("x [m] (bin centres)")
     ax_h.set_ylabel("H_E / H")
     ax_h.grid(alpha=0.3)
@@ -43,6 +48,13 @@ def plot_energy(run_dir) -> Path:
     ax_w.plot(b["t"], b["wave_energy"], color="tab:blue", label="waves' energy in the flume")
     ax_w.axvline(b["valid_until"], color="0.5", lw=0.8, ls=":",
                  label="first waves reach the damping zone")
+    stretch = block.get("stretch") or {}
+    if stretch.get("t"):  # runs analysed before 2026-12-22 have no stretch budget
+        span = "{:.2f}-{:.2f} m".format(*stretch["x"])
+        ax_w.plot(stretch["t"], stretch["net_inflow"], color="k", ls="--",
+                  label=f"flux in less flux out, {span}")
+        ax_w.plot(stretch["t"], stretch["gained"], color="tab:blue", ls="--",
+                  label=f"energy gained, {span}")
     ax_w.set_xlabel("t [s]")
     ax_w.set_ylabel("J per metre of width")
     ax_w.grid(alpha=0.3)
