@@ -13,10 +13,10 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True,
                  workers: int | None = None) -> None:
     """Everything a finished (or stopped) run gets; ``analyze`` only for completed runs, as
     an unstable run's records end early. What applies follows from summary.json: the Stokes
-    check, the velocity field and the waves' energy for a flume without beach, the breaker
-    and run-up analyses for a beach, the wave statistics of every wave run with gauges, the
-    ring-down of a tank's standing wave, and the reflection analysis where the case names
-    its gauges.
+    check, the wave train's front speed, the velocity field and the waves' energy for a
+    flume without beach, the breaker and run-up analyses for a beach, the wave statistics of
+    every wave run with gauges, the ring-down of a tank's standing wave, and the reflection
+    analysis where the case names its gauges.
     The work over snapshots (surface profiles, frames, ParaView files) runs on ``workers``
     processes, default one per core (``workers.map_blocks``)."""
     run_dir = Path(run_dir)
@@ -26,10 +26,12 @@ def post_process(run_dir, *, render: bool = True, analyze: bool = True,
         from .analysis.stokes import analyze_run
         from .analysis.velocity_field import analyze_velocity_field
         from .analysis.wave_energy import analyze_wave_energy
+        from .analysis.wave_front import analyze_wave_front
         from .viz.energy_plot import plot_energy
         from .viz.stokes_plot import plot_stokes
 
         analyze_run(run_dir)
+        analyze_wave_front(run_dir)
         analyze_velocity_field(run_dir)
         plot_stokes(run_dir)
         if (run_dir / "paddle.csv").exists():
