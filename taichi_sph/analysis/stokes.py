@@ -100,6 +100,11 @@ PROFILE_START_DEPTHS = 2.0
 EVANESCENT_DEPTHS = 2.5
 
 
+def near_paddle(x, wave) -> bool:
+    """Whether a gauge at x [m] still sees the paddle's evanescent modes (EVANESCENT_DEPTHS)."""
+    return float(x) < EVANESCENT_DEPTHS * float(wave["d"])
+
+
 def wrap_phase(phi):
     """phi [rad] wrapped into (-pi, pi]."""
     w = math.remainder(float(phi), 2.0 * math.pi)  # in [-pi, pi]
@@ -329,7 +334,7 @@ def analyze_run(run_dir) -> dict:
         stokes[name] = res = _gauge_result(x, t, e, summary, t_last)
         if "n_waves" in res:
             windows.append(res["t_window"])
-            if x < EVANESCENT_DEPTHS * float(wave["d"]):
+            if near_paddle(x, wave):
                 res["near_paddle"] = True  # the paddle's evanescent modes are still there
                 gain, lag = piston_near_field(float(wave["T"]), float(wave["d"]), x)
                 res["a1_near_field"], res["phase_lag_near_field_rad"] = gain * res["a1_theory"], lag

@@ -156,21 +156,20 @@ def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
              "H_E_linear": _linear_energy_heights(edges, T, d), "periods": periods,
              "decay_per_m": _decay_per_m(centres, periods),
              "flux_decay_per_m": _decay_per_m(centres, periods, "H_F"), "budget": budget,
-             "stretch": _stretch_budget(t, ke + pe, flux, centres, T,
-                                        min(STRETCH[1], float(x_end)), summary)}
+             "stretch": _stretch_budget(t, ke + pe, flux, centres, T, float(x_end), summary)}
     return _store(run_dir, block)
 
 
-def _stretch_budget(t, energy, flux, centres, T, x_to, summary) -> dict:
-    """The energy budget of the stretch of flume between the bin centres nearest STRETCH:
-    what it gained since the first snapshot (its bins' energy, the end bins counted half)
-    against the time integral of the flux in at its start less the flux out at its end, at
+def _stretch_budget(t, energy, flux, centres, T, x_end, summary) -> dict:
+    """The energy budget of the stretch of flume between the bin centres nearest STRETCH
+    (its end no further than x_end, where the bins stop): what it gained since the first
+    snapshot (its bins' energy, the end bins counted half) against the time integral of the flux in at its start less the flux out at its end, at
     every whole period while no reflection is back at its end. In an exact flume the two
     differ by what was dissipated between; where the gain exceeds the net inflow, or falls
     short of it by more than the decay of the energy heights accounts for, the energy and
     the flux do not measure the same wave."""
     a = int(np.argmin(abs(centres - STRETCH[0])))
-    b = int(np.argmin(abs(centres - x_to)))
+    b = int(np.argmin(abs(centres - min(STRETCH[1], x_end))))
     if b <= a:
         return {"note": "the flume is too short for the stretch"}
     w = centres[1] - centres[0]

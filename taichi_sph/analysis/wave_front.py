@@ -28,7 +28,7 @@ from scipy.signal import hilbert
 
 from ..rundir import RunDir, load_summary, read_gauges
 from ..waves.theory import group_velocity
-from .stokes import EVANESCENT_DEPTHS, analysis_window, reflection_free_end
+from .stokes import analysis_window, near_paddle, reflection_free_end
 
 STILL_UNTIL = 1.0  #: the first second's mean is the gauge's still level [s]
 
@@ -52,21 +52,21 @@ def analyze_wave_front(run_dir) -> dict:
     run_dir = Path(run_dir)
     summary = load_summary(run_dir)
     wave = summary["wave"]
-    T, d = float(wave["T"]), float(wave["d"])
+    T = float(wave["T"])
     t, names, eta = read_gauges(run_dir / "gauges.csv")
     x_of = {g["name"]: float(g["x"]) for g in summary["gauges"]}
     rows = []
     for k, name in enumerate(names):
         x = x_of[name]
         t0, t1, n = analysis_window(x, wave, float(t[-1]), reflection_free_end(x, summary))
-        if x >= EVANESCENT_DEPTHS * d and n >= 1:
+        if not near_paddle(x, wave) and n >= 1:
             rows.append((x, *front_arrival(t, eta[:, k], T, t0, t1)))
     if len(rows) < 2:
         block = {"note": "fewer than two gauges with developed waves past the evanescent zone"}
     else:
         x, t_half, level = (np.array(v) for v in zip(*rows))
         speed = float(np.polyfit(t_half, x, 1)[0])
-        c_g = group_velocity(T, d)
+        c_g = group_velocity(T, float(wave["d"]))
         block = {"gauges_x": x.tolist(), "t_half": t_half.tolist(), "level": level.tolist(),
                  "speed": speed, "c_g": c_g, "speed_over_c_g": speed / c_g}
     RunDir(run_dir).update_summary(wave_front=block)
