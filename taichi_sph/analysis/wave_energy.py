@@ -163,8 +163,9 @@ def analyze_wave_energy(run_dir, workers: int | None = None) -> dict:
 def _stretch_budget(t, energy, flux, centres, T, x_end, summary) -> dict:
     """The energy budget of the stretch of flume between the bin centres nearest STRETCH
     (its end no further than x_end, where the bins stop): what it gained since the first
-    snapshot (its bins' energy, the end bins counted half) against the time integral of the flux in at its start less the flux out at its end, at
-    every whole period while no reflection is back at its end. In an exact flume the two
+    snapshot (its bins' energy, the end bins counted half) against the time integral of the
+    flux in at its start less the flux out at its end, at every whole period while no
+    reflection is back at its end. In an exact flume the two
     differ by what was dissipated between; where the gain exceeds the net inflow, or falls
     short of it by more than the decay of the energy heights accounts for, the energy and
     the flux do not measure the same wave."""
