@@ -302,7 +302,7 @@ def test_analyze_still_water_breaks_nothing(runs):
     and the type is none; xi0 and the predicted type (geometry and wave only) stay."""
     path, br = runs["still"]
     assert br["type_observed"] == "none"
-    for d in ("incipient", "max_height"):
+    for d in ("incipient", "vertical_face", "max_height"):
         assert all(v is None for v in br[d].values())
     assert br["xi0"] is not None
     assert json.loads((path / "summary.json").read_text())["breaker"]["type_observed"] == "none"

@@ -17,8 +17,8 @@ Quantities (the paper's Figs. 9-10; docs/references.md 2)
   all from
   :mod:`taichi_sph.waves.breaker_formulas`.
 
-Two break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the paper cites it)
--------------------------------------------------------------------------------------
+Three break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the paper cites it)
+---------------------------------------------------------------------------------------
 ``incipient``: the point of incipient breaking, where the crest's front face first becomes
     multi-valued (overturns). The first snapshot of the developed wave train (below) in which
     :func:`detect_overturning` finds a wet tongue over an air gap on the shoreward face of a
@@ -34,6 +34,12 @@ Two break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as the 
     If no snapshot overturns (a spilling breaker), the first snapshot whose front face is
     steeper than ``steep_face_deg`` (60 deg, over two grid cells) is used instead; the entry's
     ``criterion`` says which ("overturning" or "steep_face").
+``vertical_face``: the instant, before the first developed overturn, when that wave's front face
+    turned vertical (:mod:`front_face`: the face's lean crosses zero between two snapshots;
+    t_b, x_b = the crest and H_b interpolated there, h_b = h(x_b)). The overturn is seen only
+    once its air gap is 0.1 H0 tall; by then the crest of a breaker on a 1/5 beach has run
+    2.5-5.6 cm further, into water 9-14 % shallower (docs/waves.md "When the face turns
+    vertical"). Null if no snapshot within T/4 before the overturn shows the face leaning back.
 ``max_height``: the point of maximum wave height. H(x) = max_t eta - min_t eta over the
     developed waves at x (below); x_b = argmax H over the beach (x >= toe: seaward of it the
     waves do not shoal, and numerical damping would put the maximum at the window's seaward
@@ -64,15 +70,16 @@ Observed breaker type
   front face steeper than steep_face_deg, or the max-height break point.
 * ``none``: none of these; all break-point values are null.
 
-Wave by wave (``incipient_waves``): each developed wave of a regular train breaks once, about
-T after the one before, at about the same place. The developed overturn events are cut into
-windows one period long centred on the first one's time plus multiples of T; the first
-overturn of each window is that wave's incipient break point, with the same definitions as
-``incipient`` (which is the first wave's). Their median (with mean and standard deviation)
-over the waves are the indices of the wave train, the median because a wave now and then
-first overturns far up the slope, in the backwash of the one before: one wave's indices move
-with round-off by about +-15 % in gamma_b at dx = 0.01 m (docs/waves.md "What round-off does
-to a breaker"). ``gamma_b_weggel`` is Weggel's value at the median H_b.
+Wave by wave (``incipient_waves``, and ``vertical_face_waves`` with each wave's instant of a
+vertical face before that overturn, where it is found): each developed wave of a regular train
+breaks once, about T after the one before, at about the same place. The developed overturn
+events are cut into windows one period long centred on the first one's time plus multiples of
+T; the first overturn of each window is that wave's incipient break point, with the same
+definitions as ``incipient`` (which is the first wave's). Their median (with mean and standard
+deviation) over the waves are the indices of the wave train, the median because a wave now and
+then first overturns far up the slope, in the backwash of the one before: one wave's indices
+move with round-off by about +-15 % in gamma_b at dx = 0.01 m (docs/waves.md "What round-off
+does to a breaker"). ``gamma_b_weggel`` is Weggel's value at the median H_b.
 
 After the touchdown (``evidence``): the **splash-up**, the highest the water surface rises
 within half a local wavelength of the touchdown point during the half period after it, and a
@@ -89,7 +96,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..rundir import RunDir, json_safe, load_summary
+from ..rundir import RunDir, json_safe, load_snapshot, load_summary
 from ..waves.breaker_formulas import (
     classify_breaker,
     iribarren,
@@ -98,7 +105,8 @@ from ..waves.breaker_formulas import (
     weggel_gamma_b,
 )
 from ..waves.theory import deep_water_wavelength, wavelength
-from .surf_profiles import developed_start, surface_profiles
+from .front_face import vertical_instant
+from .surf_profiles import developed_start, fluid_positions, surface_profiles
 
 MIN_GAMMA = 0.5  #: a wave with H/h below this does not break (McCowan's limit is 0.78)
 CREST_MIN = 0.5  #: an overturn hangs from a wave crest at least this many H above still water
@@ -106,7 +114,7 @@ CREST_MIN = 0.5  #: an overturn hangs from a wave crest at least this many H abo
 GAP_MIN = 0.1  #: an air gap under a jet counts if taller than this many H0
 JET_MIN = 0.25  #: a jet is a plunging jet if its overhang is this many H_b long
 MIN_DEPTH = 0.2  #: the max-height search keeps to water deeper than this many H0
-DEFINITIONS = ("incipient", "max_height")
+DEFINITIONS = ("incipient", "vertical_face", "max_height")
 FIGURES_USE = "incipient"
 
 _DEF_KEYS = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel", "omega_b_munk",
@@ -212,17 +220,20 @@ def wave_windows(t_events, T):
     return [list(np.flatnonzero(k == w)) for w in np.unique(k)]
 
 
-def _per_wave(prof, dev_events, H0, L0, T, m):
-    """The incipient break point of every developed wave, and their median, mean and spread
-    (module docstring)."""
+def _per_wave(prof, dev_events, H0, L0, T, m, definition_of=None):
+    """The break point of every developed wave, and their median, mean and spread (module
+    docstring): the incipient one, or definition_of(event) (a definition dict, or None where
+    the wave has none)."""
     xs, ts, eta, depth = prof["xs"], prof["t"], prof["eta"], prof["depth"]
     ordered = sorted(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
     waves = []
     for members in wave_windows([ts[e[0]] for e in ordered], T):
-        n, r, ic, it, _ = ordered[members[0]]
-        d = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
-                        float(depth[ic]), H0, L0, T, m)
-        waves.append({k: d[k] for k in ("t_b", "x_b", "H_b", "h_b", "gamma_b", "omega_b")})
+        n, r, ic, it, _ = event = ordered[members[0]]
+        d = (definition_of(event) if definition_of is not None else
+             _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
+                         float(depth[ic]), H0, L0, T, m))
+        if d is not None and d.get("x_b") is not None:
+            waves.append({k: d[k] for k in ("t_b", "x_b", "H_b", "h_b", "gamma_b", "omega_b")})
     out = {"n": len(waves), "per_wave": waves, "mean": None, "std": None, "median": None}
     if waves:
         keys = ("x_b", "H_b", "h_b", "gamma_b", "omega_b")
@@ -252,6 +263,27 @@ def _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg):
             if ct is not None and row[ct[0]] > 0:
                 return n, i, ct[0], ct[1]
     return None
+
+
+def _vertical_face(run_dir, summary, prof, n, ic, H0, L0, T, m):
+    """The ``vertical_face`` break point of the wave that overturns in snapshot n (crest
+    xs[ic]): front_face.py; null if its face is not seen leaning back before."""
+    xs, eta, depth = prof["xs"], prof["eta"], prof["depth"]
+    dx = float(summary["dx"])
+
+    def crest_at(k, x_from, x_to):
+        ct = _crest_and_trough(xs, eta[k], x_from, x_to, T, depth, dx)
+        return ct if ct is not None and eta[k][ct[0]] > 0 else None
+
+    v = vertical_instant(RunDir(run_dir).snapshot_entries(summary),
+                         lambda e: fluid_positions(load_snapshot(e["path"])), crest_at, n, ic,
+                         xs, eta, depth, T, dx, float(summary["h"]),
+                         float(summary["still_water_level"]))
+    if v is None:
+        return _null_definition()
+    out = _definition(v["x_b"], v["t_b"], v["H_b"], v["h_b"], H0, L0, T, m)
+    out.update({k: v[k] for k in ("lean_before", "lean_after", "t_before", "t_after")})
+    return out
 
 
 def _after_touchdown(prof, events, td, T, dx, jet_min):
@@ -308,8 +340,9 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     H_ref = H0 or 4 * dx
     gap_min = GAP_MIN * H_ref if gap_min is None else float(gap_min)
     min_depth = MIN_DEPTH * H_ref if min_depth is None else float(min_depth)
-    result = {"incipient": _null_definition(), "max_height": _null_definition(),
-              "incipient_waves": None,
+    result = {"incipient": _null_definition(), "vertical_face": _null_definition(),
+              "max_height": _null_definition(),
+              "incipient_waves": None, "vertical_face_waves": None,
               "xi0": xi0, "type_predicted": classify_breaker(xi0) if xi0 is not None else None,
               "type_observed": "none", "figures_use": FIGURES_USE,
               "H0": H0, "T": T, "L0": L0, "slope": m,
@@ -351,13 +384,14 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     events = _overturn_events(prof, t_dev, t_end, T, dx)
     dev_events = [e for e in events if e[4]] or events
     steep = _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg)
-    inc = _null_definition()
+    inc, vf = _null_definition(), _null_definition()
     if dev_events:
         n, r, ic, it, developed = min(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
         inc = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
                           float(depth[ic]), H0, L0, T, m)
         inc.update(criterion="overturning", developed=bool(developed),
                    jet_tip_x=r["jet_tip_x"], jet_extent=r["extent"], gap=r["gap"])
+        vf = _vertical_face(run_dir, summary, prof, n, ic, H0, L0, T, m)
     elif steep is not None:
         n, i, ic, it = steep
         inc = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
@@ -386,11 +420,15 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
         result["type_observed"] = "spilling"
     else:
         result["type_observed"] = "none"
-        inc, mh = _null_definition(), _null_definition()
-    for d in (inc, mh):  # how many particle spacings the breaker is tall
+        inc, vf, mh = _null_definition(), _null_definition(), _null_definition()
+    for d in (inc, vf, mh):  # how many particle spacings the breaker is tall
         d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
-    result["incipient"], result["max_height"] = inc, mh
-    result["incipient_waves"] = _per_wave(prof, [e for e in events if e[4]], H0, L0, T, m)
+    result["incipient"], result["vertical_face"], result["max_height"] = inc, vf, mh
+    developed = [e for e in events if e[4]]
+    result["incipient_waves"] = _per_wave(prof, developed, H0, L0, T, m)
+    result["vertical_face_waves"] = _per_wave(
+        prof, developed, H0, L0, T, m,
+        lambda e: _vertical_face(run_dir, summary, prof, e[0], e[2], H0, L0, T, m))
     return _finish(run_dir, result, write)
 
 

@@ -10,8 +10,9 @@ written by :func:`taichi_sph.breaker.analyze_breaking`) or hand-made dicts with 
   marked by its observed type.
 * :func:`indices_plot`: Figs. 9-10, gamma_b = Hb/hb against Hb/(g T^2) with Weggel's (1972)
   curves (docs/references.md 2.1), and Omega_b = Hb/H0 against H0/L0 with Munk's (1949) and Komar &
-  Gaughan's (1972) curves (docs/references.md 2.2-2.3); every case for both break-point definitions
-  (filled circle: incipient, the one ``figures_use`` names; open square: max height).
+  Gaughan's (1972) curves (docs/references.md 2.2-2.3); every case for its three break-point
+  definitions (filled circle: incipient, the one ``figures_use`` names; half-filled diamond:
+  the front face vertical; open square: max height).
 """
 
 from __future__ import annotations
@@ -32,8 +33,9 @@ from ..waves.breaker_formulas import (
 from ..waves.theory import G
 from .style import save_figure
 
-DEFINITIONS = ("incipient", "max_height")
+DEFINITIONS = ("incipient", "vertical_face", "max_height")
 DEF_STYLE = {"incipient": dict(marker="o", fillstyle="full", label="incipient (overturn)"),
+             "vertical_face": dict(marker="D", fillstyle="left", label="front face vertical"),
              "max_height": dict(marker="s", fillstyle="none", label="max. wave height")}
 TYPE_MARKER = {"spilling": "o", "plunging": "v", "surging/collapsing": "^", "none": "x"}
 PER_DEF = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel")
