@@ -265,9 +265,10 @@ def _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg):
     return None
 
 
-def _vertical_face(run_dir, summary, prof, n, ic, H0, L0, T, m):
+def _vertical_face(entries, summary, prof, n, ic, H0, L0, T, m):
     """The ``vertical_face`` break point of the wave that overturns in snapshot n (crest
-    xs[ic]): front_face.py; null if its face is not seen leaning back before."""
+    xs[ic]; entries: the run's snapshots): front_face.py; null if its face is not seen
+    leaning back before."""
     xs, eta, depth = prof["xs"], prof["eta"], prof["depth"]
     dx = float(summary["dx"])
 
@@ -275,9 +276,8 @@ def _vertical_face(run_dir, summary, prof, n, ic, H0, L0, T, m):
         ct = _crest_and_trough(xs, eta[k], x_from, x_to, T, depth, dx)
         return ct if ct is not None and eta[k][ct[0]] > 0 else None
 
-    v = vertical_instant(RunDir(run_dir).snapshot_entries(summary),
-                         lambda e: fluid_positions(load_snapshot(e["path"])), crest_at, n, ic,
-                         xs, eta, depth, T, dx, float(summary["h"]),
+    v = vertical_instant(entries, lambda e: fluid_positions(load_snapshot(e["path"])),
+                         crest_at, n, ic, xs, eta, depth, T, dx, float(summary["h"]),
                          float(summary["still_water_level"]))
     if v is None:
         return _null_definition()
@@ -354,8 +354,8 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
                              "min_depth": min_depth, "jet_min_extent": jet_min_extent},
               "evidence": {}}
     ev = result["evidence"]
-    if summary.get("still_water_level") is None or T is None or not RunDir(
-            run_dir).snapshot_entries(summary):
+    entries = RunDir(run_dir).snapshot_entries(summary)
+    if summary.get("still_water_level") is None or T is None or not entries:
         ev["note"] = "no still-water level, wave period or snapshots"
         return _finish(run_dir, result, write)
 
@@ -384,6 +384,13 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     events = _overturn_events(prof, t_dev, t_end, T, dx)
     dev_events = [e for e in events if e[4]] or events
     steep = _steep_face(prof, t_dev, wet_x, T, dx, steep_face_deg)
+    found = {}  # (snapshot, crest): its wave's vertical_face, looked for once per wave
+
+    def vertical_face(n, ic):
+        if (n, ic) not in found:
+            found[(n, ic)] = _vertical_face(entries, summary, prof, n, ic, H0, L0, T, m)
+        return found[(n, ic)]
+
     inc, vf = _null_definition(), _null_definition()
     if dev_events:
         n, r, ic, it, developed = min(dev_events, key=lambda e: (e[0], e[1]["x_min"]))
@@ -391,7 +398,7 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
                           float(depth[ic]), H0, L0, T, m)
         inc.update(criterion="overturning", developed=bool(developed),
                    jet_tip_x=r["jet_tip_x"], jet_extent=r["extent"], gap=r["gap"])
-        vf = _vertical_face(run_dir, summary, prof, n, ic, H0, L0, T, m)
+        vf = vertical_face(n, ic)
     elif steep is not None:
         n, i, ic, it = steep
         inc = _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
@@ -424,11 +431,10 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     for d in (inc, vf, mh):  # how many particle spacings the breaker is tall
         d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
     result["incipient"], result["vertical_face"], result["max_height"] = inc, vf, mh
-    developed = [e for e in events if e[4]]
-    result["incipient_waves"] = _per_wave(prof, developed, H0, L0, T, m)
-    result["vertical_face_waves"] = _per_wave(
-        prof, developed, H0, L0, T, m,
-        lambda e: _vertical_face(run_dir, summary, prof, e[0], e[2], H0, L0, T, m))
+    developed_events = [e for e in events if e[4]]
+    result["incipient_waves"] = _per_wave(prof, developed_events, H0, L0, T, m)
+    result["vertical_face_waves"] = _per_wave(prof, developed_events, H0, L0, T, m,
+                                              lambda e: vertical_face(e[0], e[2]))
     return _finish(run_dir, result, write)
 
 

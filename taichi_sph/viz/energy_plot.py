@@ -14,6 +14,11 @@ from ..rundir import load_summary
 from .style import save_figure
 
 
+def _heights(values) -> np.ndarray:
+    """A period's heights per bin, NaN where the bin had none."""
+    return np.array([np.nan if v is None else v for v in values], float)
+
+
 def plot_energy(run_dir) -> Path:
     run_dir = Path(run_dir)
     block = load_summary(run_dir)["wave_energy"]
@@ -23,11 +28,10 @@ def plot_energy(run_dir) -> Path:
     periods = block["periods"]
     colours = colormaps["viridis"](np.linspace(0.9, 0.1, max(len(periods), 1)))
     for p, c in zip(periods, colours):
-        h = np.array([np.nan if v is None else v for v in p["H_E"]])
-        ax_h.plot(x, h, marker="o", ms=3, color=c, lw=1, label=f"{p['t'][0]:.1f}-{p['t'][1]:.1f} s")
+        ax_h.plot(x, _heights(p["H_E"]), marker="o", ms=3, color=c, lw=1,
+                  label=f"{p['t'][0]:.1f}-{p['t'][1]:.1f} s")
         if "H_F" in p:  # runs analysed before 2026-12-22 have no flux heights
-            f = np.array([np.nan if v is None else v for v in p["H_F"]])
-            ax_h.plot(x, f, color=c, lw=0.8, ls="--")
+            ax_h.plot(x, _heights(p["H_F"]), color=c, lw=0.8, ls="--")
     ax_h.axhline(1.0, color="k", lw=0.8, ls="--")
     ax_h.plot(x, block["H_E_linear"], color="k", lw=1.2, ls=":",
               label="linear wavemaker theory (evanescent modes included)")
