@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from taichi_sph.analysis.breaking import analyze_breaking, wave_windows
+from taichi_sph.analysis.breaking import analyze_breaking, gauge_height, wave_windows
 from taichi_sph.analysis.overturning import detect_overturning, wet_intervals
 from taichi_sph.analysis.surface import column_fraction, fluid_fraction, fluid_fraction_at
 from taichi_sph.case.geometry import lattice
@@ -259,6 +259,12 @@ def test_analyze_plunging_run(runs):
     L0 = deep_water_wavelength(T)
     assert br["xi0"] == pytest.approx(M / math.sqrt(0.07 / L0))
     assert br["type_predicted"] == "spilling"  # xi0 = 0.378 < 0.5
+    # the gauge at X_C: its crest is the jet's A_C, its trough the lowest of the eight phases
+    # before (the trough that precedes the crest), read from the profiles within dx/4
+    trough = min(A_C * math.cos(K * (X_C - X_P) - 2 * math.pi * j / 8) for j in range(8))
+    assert abs(inc["H_b_gauge"] - (A_C - trough)) < DX / 4
+    assert inc["gamma_b_gauge"] == pytest.approx(inc["H_b_gauge"] / inc["h_b"], rel=1e-12)
+    assert inc["omega_b_gauge"] == pytest.approx(inc["H_b_gauge"] / 0.07, rel=1e-12)
     waves = br["incipient_waves"]  # one jet, one wave: its break point is the incipient one
     assert waves["n"] == 1
     assert waves["per_wave"][0] == {k: inc[k] for k in waves["per_wave"][0]}
@@ -400,3 +406,37 @@ def test_wave_windows_find_each_waves_first_overturn():
     assert [w[0] for w in windows] == first
     assert sum(len(w) for w in windows) == len(times)
     assert wave_windows([], T) == []
+
+
+def test_gauge_height_is_crest_less_the_trough_before_it():
+    """A wave gauge's height (analysis/breaking.gauge_height) on analytic records sampled at
+    T/40, as the beach runs' snapshots are. A linear progressive wave of height H reads H within
+    the sampling's own error (the nearest samples to crest and trough sit at most T/80 off:
+    H (1 - cos(pi / 40)) / 2 = 0.15 % of H). In a train whose amplitude grows in time the
+    height of the wave whose crest passes at t_b is that crest less the trough before it (the
+    zero-down-crossing wave, a(t_b) + a(t_b - T/2)), not the one after; between two columns the
+    record is interpolated linearly. A record that starts less than a period before t_b, or a
+    gauge dry all that period, reads None."""
+    T, Hw, k = 0.8, 0.06, 2 * math.pi / 1.2
+    omega = 2 * math.pi / T
+    ts = np.arange(0.0, 6.0 + 1e-9, T / 40)
+    xs = np.arange(0.0, 2.0 + 1e-9, 0.01)
+    x_b = 1.004  # between two columns
+    t_b = (k * x_b) / omega + 4 * T  # a crest passes x_b then
+    eta = 0.5 * Hw * np.cos(k * xs[None, :] - omega * ts[:, None])
+    H, crest, trough = gauge_height(xs, ts, eta, x_b, t_b, T)
+    assert abs(H - Hw) <= 0.5 * Hw * (1 - math.cos(math.pi / 40)) + 1e-4
+    assert crest == pytest.approx(Hw / 2, abs=1e-4) and trough == pytest.approx(-Hw / 2, abs=1e-4)
+
+    def a(t):  # amplitude growing by 40 % a period, a wave that shoals as it passes
+        return 0.02 * (1 + 0.5 * t / T)
+
+    grow = a(ts)[:, None] * np.cos(k * xs[None, :] - omega * ts[:, None])
+    H, _, trough = gauge_height(xs, ts, grow, x_b, t_b, T)
+    before, after = a(t_b) + a(t_b - T / 2), a(t_b) + a(t_b + T / 2)
+    assert abs(H - before) < 0.01 * before and abs(H - after) > 0.05 * after
+
+    assert gauge_height(xs, ts, eta, x_b, 0.5 * T, T) is None  # less than a period recorded
+    dry = eta.copy()
+    dry[:, 90:110] = np.nan
+    assert gauge_height(xs, ts, dry, x_b, t_b, T) is None

@@ -51,6 +51,16 @@ Three break-point definitions (docs/references.md 2.7: Smith & Kraus 1990, as th
     the slope from the toe has its maximum there, in water far too deep to break: McCowan's
     limit is 0.78); otherwise its values are null.
 
+Each definition also carries its **gauge reading**: ``H_b_gauge``, the height a wave gauge at x_b
+records of that wave (the crest there within T/4 of t_b less the trough before it, within the
+period before t_b: the zero-down-crossing wave height; :func:`gauge_height`), with
+``gamma_b_gauge``, ``omega_b_gauge`` and Weggel's value at that height. ``H_b`` itself is read
+from the one profile at t_b, down to the lowest point within a local wavelength seaward of the
+crest (on the 1/5 beach 0.4-0.5 m seaward, in 14-19 cm of water): the two differ by a few per
+cent either way (in the fine runs of cases 1 and 2 the first wave's gauge reads 4-10 % less,
+a later wave's up to 9 % more: the trough at x_b drawn down by the backwash of the wave before,
+the crest still rising as it passes; docs/waves.md "The breaker height a gauge records").
+
 The figures (:mod:`taichi_sph.viz.breaker_plots`) use ``incipient`` (``figures_use``): it is the
 Smith & Kraus break point the paper compares with Weggel and Munk; ``max_height`` is shown
 beside it with another marker.
@@ -118,7 +128,10 @@ DEFINITIONS = ("incipient", "vertical_face", "max_height")
 FIGURES_USE = "incipient"
 
 _DEF_KEYS = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel", "omega_b_munk",
-             "omega_b_komar_gaughan", "xi_b", "type_predicted_b")
+             "omega_b_komar_gaughan", "xi_b", "type_predicted_b", "H_b_gauge", "gamma_b_gauge",
+             "omega_b_gauge", "gamma_b_weggel_gauge")
+_WAVE_KEYS = ("x_b", "H_b", "h_b", "gamma_b", "omega_b", "H_b_gauge", "gamma_b_gauge",
+              "omega_b_gauge")
 
 
 def _finite(v):
@@ -143,6 +156,40 @@ def _definition(x_b, t_b, H_b, h_b, H0, L0, T, m):
     out["type_predicted_b"] = (classify_breaker(out["xi_b"], at="breaking")
                                if out["xi_b"] is not None else None)
     return out
+
+
+def gauge_height(xs, ts, eta, x_b, t_b, T):
+    """What a wave gauge at x_b records of the wave whose crest passes it at about t_b:
+    (H, crest, trough), H = crest - trough, the crest the highest eta(x_b) within T/4 of t_b,
+    the trough the lowest in the period before t_b (the trough that precedes the crest: the
+    zero-down-crossing wave). eta(x_b) is interpolated linearly between the profile's
+    columns. None if the record does not reach a period back, or the gauge is dry then."""
+    if not (_finite(x_b) and _finite(t_b)) or ts[0] > t_b - T + 1e-9:
+        return None
+    i = int(np.clip(np.searchsorted(xs, x_b) - 1, 0, len(xs) - 2))
+    w = float(np.clip((x_b - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0))
+    record = (1 - w) * eta[:, i] + w * eta[:, i + 1]
+    at_crest = (ts >= t_b - 0.25 * T - 1e-9) & (ts <= t_b + 0.25 * T + 1e-9)
+    before = (ts >= t_b - T - 1e-9) & (ts <= t_b + 1e-9)
+    if not (np.isfinite(record[at_crest]).any() and np.isfinite(record[before]).any()):
+        return None
+    crest, trough = float(np.nanmax(record[at_crest])), float(np.nanmin(record[before]))
+    return crest - trough, crest, trough
+
+
+def _with_gauge(d, prof, H0, T, m):
+    """d (a definition) with its gauge reading: H_b_gauge = gauge_height at (x_b, t_b), and
+    the indices from it (gamma_b_gauge = H_b_gauge / h_b, omega_b_gauge, Weggel's value at
+    H_b_gauge)."""
+    g = (gauge_height(prof["xs"], prof["t"], prof["eta"], d["x_b"], d["t_b"], T)
+         if d.get("x_b") is not None and d.get("t_b") is not None else None)
+    H = g[0] if g is not None and g[0] > 0 else None
+    d.update(H_b_gauge=H,
+             gamma_b_gauge=H / d["h_b"] if H and d["h_b"] > 0 else None,
+             omega_b_gauge=H / H0 if H and _finite(H0) and H0 > 0 else None,
+             gamma_b_weggel_gauge=(weggel_gamma_b(H, T, m)
+                                   if H and _finite(m) and _finite(T) else None))
+    return d
 
 
 
@@ -233,16 +280,17 @@ def _per_wave(prof, dev_events, H0, L0, T, m, definition_of=None):
              _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
                          float(depth[ic]), H0, L0, T, m))
         if d is not None and d.get("x_b") is not None:
-            waves.append({k: d[k] for k in ("t_b", "x_b", "H_b", "h_b", "gamma_b", "omega_b")})
+            _with_gauge(d, prof, H0, T, m)
+            waves.append({k: d[k] for k in ("t_b",) + _WAVE_KEYS})
     out = {"n": len(waves), "per_wave": waves, "mean": None, "std": None, "median": None}
     if waves:
-        keys = ("x_b", "H_b", "h_b", "gamma_b", "omega_b")
-        vals = {k: np.array([w[k] for w in waves if w[k] is not None], float) for k in keys}
+        vals = {k: np.array([w[k] for w in waves if w[k] is not None], float)
+                for k in _WAVE_KEYS}
         for stat, f in (("mean", np.mean), ("std", np.std), ("median", np.median)):
             out[stat] = {k: float(f(v)) for k, v in vals.items() if len(v)}
-        H_b = out["median"].get("H_b")
-        out["gamma_b_weggel"] = (weggel_gamma_b(H_b, T, m)
-                                 if H_b and _finite(m) and _finite(T) else None)
+        for key, H_key in (("gamma_b_weggel", "H_b"), ("gamma_b_weggel_gauge", "H_b_gauge")):
+            H_b = out["median"].get(H_key)
+            out[key] = weggel_gamma_b(H_b, T, m) if H_b and _finite(m) and _finite(T) else None
     return out
 
 
@@ -428,8 +476,9 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
     else:
         result["type_observed"] = "none"
         inc, vf, mh = _null_definition(), _null_definition(), _null_definition()
-    for d in (inc, vf, mh):  # how many particle spacings the breaker is tall
+    for d in (inc, vf, mh):  # how many particle spacings the breaker is tall, and the gauge
         d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
+        _with_gauge(d, prof, H0, T, m)
     result["incipient"], result["vertical_face"], result["max_height"] = inc, vf, mh
     developed_events = [e for e in events if e[4]]
     result["incipient_waves"] = _per_wave(prof, developed_events, H0, L0, T, m)

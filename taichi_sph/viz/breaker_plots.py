@@ -12,7 +12,8 @@ written by :func:`taichi_sph.breaker.analyze_breaking`) or hand-made dicts with 
   curves (docs/references.md 2.1), and Omega_b = Hb/H0 against H0/L0 with Munk's (1949) and Komar &
   Gaughan's (1972) curves (docs/references.md 2.2-2.3); every case for its three break-point
   definitions (filled circle: incipient, the one ``figures_use`` names; half-filled diamond:
-  the front face vertical; open square: max height).
+  the front face vertical; open square: max height), each tied by a thin line to a small
+  marker at its gauge reading (H_b as a gauge at x_b records it, analysis/breaking.py).
 """
 
 from __future__ import annotations
@@ -38,7 +39,8 @@ DEF_STYLE = {"incipient": dict(marker="o", fillstyle="full", label="incipient (o
              "vertical_face": dict(marker="D", fillstyle="left", label="front face vertical"),
              "max_height": dict(marker="s", fillstyle="none", label="max. wave height")}
 TYPE_MARKER = {"spilling": "o", "plunging": "v", "surging/collapsing": "^", "none": "x"}
-PER_DEF = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel")
+PER_DEF = ("x_b", "t_b", "H_b", "h_b", "gamma_b", "omega_b", "gamma_b_weggel", "H_b_gauge",
+           "gamma_b_gauge", "omega_b_gauge", "gamma_b_weggel_gauge")
 COLUMNS = (["name", "dx", "slope", "H0", "T", "L0", "H0_over_L0", "xi0", "type_predicted",
             "type_observed", "figures_use", "omega_b_munk", "omega_b_komar_gaughan"]
            + [f"{d}_{k}" for d in DEFINITIONS for k in PER_DEF])
@@ -51,7 +53,7 @@ def cases_from_runs(run_dirs) -> list[dict]:
 
     Keys: ``COLUMNS`` (name = the run directory's name, which tells the conditions of a
     sweep apart, where the case name is the same for all; per definition
-    ``<definition>_<x_b|t_b|H_b|h_b|gamma_b|omega_b|gamma_b_weggel>``); None where unknown.
+    ``<definition>_<key>`` for each key of ``PER_DEF``); None where unknown.
     """
     rows = []
     for rd in run_dirs:
@@ -213,11 +215,21 @@ def indices_plot(cases, path, *, g=G):
                           _num(c.get(f"{d}_omega_b")))
             kw = dict(marker=st["marker"], fillstyle=st["fillstyle"], color=col, ms=8,
                       mew=1.5, ls="none")
+            Hg, gam_g, om_g = (_num(c.get(f"{d}_H_b_gauge")), _num(c.get(f"{d}_gamma_b_gauge")),
+                               _num(c.get(f"{d}_omega_b_gauge")))
+            small = dict(kw, ms=4, mew=1.0)  # the gauge's reading, tied to the profile's
             if H is not None and gam is not None and T:
                 ax1.plot([H / (g * T * T)], [gam], **kw)
+                if Hg is not None and gam_g is not None:
+                    ax1.plot([H / (g * T * T), Hg / (g * T * T)], [gam, gam_g], color=col,
+                             lw=0.8, alpha=0.6)
+                    ax1.plot([Hg / (g * T * T)], [gam_g], **small)
             s0 = _num(c.get("H0_over_L0"))
             if om is not None and s0 is not None:
                 ax2.plot([s0], [om], **kw)
+                if om_g is not None:
+                    ax2.plot([s0, s0], [om, om_g], color=col, lw=0.8, alpha=0.6)
+                    ax2.plot([s0], [om_g], **small)
     for ax in (ax1, ax2):  # legend: the cases by colour, the definitions by marker
         for c, col in zip(cases, colours):
             ax.plot([], [], marker="o", color=col, ls="none", ms=7, label=str(c.get("name", "")))
@@ -225,6 +237,8 @@ def indices_plot(cases, path, *, g=G):
             st = DEF_STYLE[d]
             ax.plot([], [], marker=st["marker"], fillstyle=st["fillstyle"], color="0.3",
                     ls="none", ms=8, mew=1.5, label=st["label"])
+        ax.plot([], [], marker="o", color="0.3", ls="-", lw=0.8, ms=4,
+                label="small: H_b a gauge at x_b records")
     ax1.set_xlim(0.0, xmax)
     ax1.set_xlabel(r"$H_b/(gT^2)$")
     ax1.set_ylabel(r"breaker depth index $\gamma_b = H_b/h_b$")
