@@ -138,6 +138,11 @@ def _finite(v):
     return v is not None and np.isfinite(v)
 
 
+def _weggel(H_b, T, m):
+    """Weggel's (1972) gamma_b at H_b, None where an input is unknown."""
+    return weggel_gamma_b(H_b, T, m) if _finite(H_b) and _finite(T) and _finite(m) else None
+
+
 def _null_definition():
     return {k: None for k in _DEF_KEYS}
 
@@ -148,7 +153,7 @@ def _definition(x_b, t_b, H_b, h_b, H0, L0, T, m):
     out = {"x_b": x_b, "t_b": t_b, "H_b": H_b, "h_b": h_b,
            "gamma_b": H_b / h_b if h_b > 0 else None,
            "omega_b": H_b / H0 if _finite(H0) and H0 > 0 else None,
-           "gamma_b_weggel": weggel_gamma_b(H_b, T, m) if _finite(m) and _finite(T) else None,
+           "gamma_b_weggel": _weggel(H_b, T, m),
            "omega_b_munk": munk_omega_b(H0, L0) if _finite(H0) and _finite(L0) else None,
            "omega_b_komar_gaughan": (komar_gaughan_omega_b(H0, L0)
                                      if _finite(H0) and _finite(L0) else None),
@@ -177,19 +182,15 @@ def gauge_height(xs, ts, eta, x_b, t_b, T):
     return crest - trough, crest, trough
 
 
-def _with_gauge(d, prof, H0, T, m):
-    """d (a definition) with its gauge reading: H_b_gauge = gauge_height at (x_b, t_b), and
-    the indices from it (gamma_b_gauge = H_b_gauge / h_b, omega_b_gauge, Weggel's value at
-    H_b_gauge)."""
-    g = (gauge_height(prof["xs"], prof["t"], prof["eta"], d["x_b"], d["t_b"], T)
-         if d.get("x_b") is not None and d.get("t_b") is not None else None)
-    H = g[0] if g is not None and g[0] > 0 else None
-    d.update(H_b_gauge=H,
-             gamma_b_gauge=H / d["h_b"] if H and d["h_b"] > 0 else None,
-             omega_b_gauge=H / H0 if H and _finite(H0) and H0 > 0 else None,
-             gamma_b_weggel_gauge=(weggel_gamma_b(H, T, m)
-                                   if H and _finite(m) and _finite(T) else None))
-    return d
+def _add_gauge(d, prof, H0, L0, T, m):
+    """Adds to d (a definition) its gauge reading: H_b_gauge = gauge_height at (x_b, t_b),
+    and the indices _definition makes from it (gamma_b_gauge, omega_b_gauge, Weggel's value
+    at H_b_gauge)."""
+    g = gauge_height(prof["xs"], prof["t"], prof["eta"], d["x_b"], d["t_b"], T)
+    q = (_definition(d["x_b"], d["t_b"], g[0], d["h_b"], H0, L0, T, m)
+         if g is not None and g[0] > 0 else _null_definition())
+    d.update(H_b_gauge=q["H_b"], gamma_b_gauge=q["gamma_b"], omega_b_gauge=q["omega_b"],
+             gamma_b_weggel_gauge=q["gamma_b_weggel"])
 
 
 
@@ -280,7 +281,7 @@ def _per_wave(prof, dev_events, H0, L0, T, m, definition_of=None):
              _definition(float(xs[ic]), float(ts[n]), float(eta[n][ic] - eta[n][it]),
                          float(depth[ic]), H0, L0, T, m))
         if d is not None and d.get("x_b") is not None:
-            _with_gauge(d, prof, H0, T, m)
+            _add_gauge(d, prof, H0, L0, T, m)
             waves.append({k: d[k] for k in ("t_b",) + _WAVE_KEYS})
     out = {"n": len(waves), "per_wave": waves, "mean": None, "std": None, "median": None}
     if waves:
@@ -288,9 +289,8 @@ def _per_wave(prof, dev_events, H0, L0, T, m, definition_of=None):
                 for k in _WAVE_KEYS}
         for stat, f in (("mean", np.mean), ("std", np.std), ("median", np.median)):
             out[stat] = {k: float(f(v)) for k, v in vals.items() if len(v)}
-        for key, H_key in (("gamma_b_weggel", "H_b"), ("gamma_b_weggel_gauge", "H_b_gauge")):
-            H_b = out["median"].get(H_key)
-            out[key] = weggel_gamma_b(H_b, T, m) if H_b and _finite(m) and _finite(T) else None
+        out["gamma_b_weggel"] = _weggel(out["median"].get("H_b"), T, m)
+        out["gamma_b_weggel_gauge"] = _weggel(out["median"].get("H_b_gauge"), T, m)
     return out
 
 
@@ -478,7 +478,7 @@ def analyze_breaking(run_dir, *, gap_min=None, jet_min_extent=None, steep_face_d
         inc, vf, mh = _null_definition(), _null_definition(), _null_definition()
     for d in (inc, vf, mh):  # how many particle spacings the breaker is tall, and the gauge
         d["H_b_over_dx"] = d["H_b"] / dx if d.get("H_b") else None
-        _with_gauge(d, prof, H0, T, m)
+        _add_gauge(d, prof, H0, L0, T, m)
     result["incipient"], result["vertical_face"], result["max_height"] = inc, vf, mh
     developed_events = [e for e in events if e[4]]
     result["incipient_waves"] = _per_wave(prof, developed_events, H0, L0, T, m)
