@@ -12,9 +12,10 @@ particles sorted into cells h wide, summed three ways for every particle:
 - ``blocks``: eight particles of one column at a time over the union of their ranges, the
   pair evaluated for each of the eight in a loop unrolled at compile time and the sums kept
   in local vectors, so that LLVM's SLP vectoriser can put the eight pairs in one AVX2
-  register; pairs beyond 2h are evaluated at r = 1 m with W and grad W selected to 0. Twice:
-  the pair written out in scalars, and the same arithmetic through ``pair()`` (as gather):
-  whether the vectoriser takes the eight copies depends on how they are written.
+  register; pairs beyond 2h are evaluated at r = 1 m with W and grad W selected to 0. Twice,
+  with the sums of 2-vectors stored particle by particle (x, y, x, y, ...) and component by
+  component (``ti.Layout.SOA``): the vectoriser takes the eight copies only in the second
+  (it starts from stores to neighbouring addresses).
 
 It prints the time per call (median and minimum of the repeats) and per (particle, candidate)
 evaluation. docs/performance.md "Eight pairs at a time" has what it gave and why the solver
@@ -86,8 +87,9 @@ def main() -> None:
     rho, P, m, V = (ti.field(ti.f32, n) for _ in range(4))
     cx, cy, st = ti.field(ti.i32, n), ti.field(ti.i32, n), ti.field(ti.i32, len(start))
     drho, mu = ti.field(ti.f32, n), ti.field(ti.f32, n)
-    xsph = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
-    a = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
+    xsph, a = ti.Vector.field(2, ti.f32, n), ti.Vector.field(2, ti.f32, n)  # x, y, x, y, ...
+    xsph_soa = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)  # all x, then all y
+    a_soa = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
     r_np = RHO0 + rng.normal(0.0, 1.0, n)
     x.from_numpy(pos.astype(np.float32))
     u.from_numpy(rng.normal(0.0, 0.1, (n, 2)).astype(np.float32))
@@ -115,54 +117,7 @@ def main() -> None:
             drho[i], xsph[i], a[i], mu[i] = d, s_x, acc, mu_i
 
     @ti.kernel
-    def blocks_written_out():
-        for b in range(n // LANES):
-            i0 = b * LANES
-            xi = [x[i0 + lane] for lane in ti.static(range(LANES))]
-            ui = ti.Vector([u[i0 + lane][0] for lane in ti.static(range(LANES))])
-            vi = ti.Vector([u[i0 + lane][1] for lane in ti.static(range(LANES))])
-            rho_i = ti.Vector([rho[i0 + lane] for lane in ti.static(range(LANES))])
-            P_i = ti.Vector([P[i0 + lane] for lane in ti.static(range(LANES))])
-            d, mu_i = ti.Vector([0.0] * LANES), ti.Vector([0.0] * LANES)
-            s_x = [ti.Vector([0.0, 0.0]) for _ in ti.static(range(LANES))]
-            acc = [ti.Vector([0.0, -G]) for _ in ti.static(range(LANES))]
-            cy0, cy1 = cy[i0], ti.max(cy[i0 + LANES - 1], cy[i0])
-            for c in ti.static(range(-2, 3)):
-                col = (cx[i0] + c) * ny
-                for j in range(st[col + cy0 - 2], st[col + cy1 + 3]):
-                    x_j, u_j, rho_j, P_j, m_j, V_j = x[j], u[j], rho[j], P[j], m[j], V[j]
-                    for lane in ti.static(range(LANES)):
-                        r = xi[lane] - x_j
-                        rx, ry = r[0], r[1]
-                        r2 = rx * rx + ry * ry
-                        inside = (r2 < 4.0 * H * H) & (r2 > 0.0)
-                        r2s = ti.select(inside, r2, 1.0)
-                        inv_r = ti.rsqrt(r2s)
-                        q = r2s * inv_r * (1.0 / H)
-                        s = ti.max(1.0 - 0.5 * q, 0.0)
-                        s3 = s * s * s
-                        w = ti.select(inside, SIGMA * s3 * s * (2.0 * q + 1.0), 0.0)
-                        f = ti.select(inside, -5.0 * SIGMA / H * q * s3 * inv_r, 0.0)
-                        gx, gy = f * rx, f * ry
-                        ux, uy = ui[lane] - u_j[0], vi[lane] - u_j[1]
-                        inv_r2_phi2 = 1.0 / (r2s + PHI2)
-                        inv_rhobar = 2.0 / (rho_i[lane] + rho_j)
-                        r_dot_gW = rx * gx + ry * gy
-                        d[lane] += m_j * (ux * gx + uy * gy) + (
-                            2.0 * DELTA * H * C0 * (rho_i[lane] - rho_j + RHO0 * G * ry / C0**2)
-                            * r_dot_gW * inv_r2_phi2 * V_j)
-                        s_x[lane] += -m_j * inv_rhobar * w * ti.Vector([ux, uy])
-                        lam = 2.0 * NU * m_j * inv_rhobar * r_dot_gW * inv_r2_phi2
-                        acc[lane] += (-m_j * (P_i[lane] + P_j) * ti.Vector([gx, gy])
-                                      + lam * ti.Vector([ux, uy]))
-                        mu_i[lane] = ti.max(mu_i[lane], ti.select(
-                            inside, ti.abs(ux * rx + uy * ry) * inv_r2_phi2, 0.0))
-            for lane in ti.static(range(LANES)):
-                i = i0 + lane
-                drho[i], xsph[i], a[i], mu[i] = d[lane], s_x[lane], acc[lane], mu_i[lane]
-
-    @ti.kernel
-    def blocks_through_pair():
+    def blocks(xsph_out: ti.template(), a_out: ti.template()):
         for b in range(n // LANES):
             i0 = b * LANES
             xi = [x[i0 + lane] for lane in ti.static(range(LANES))]
@@ -189,7 +144,7 @@ def main() -> None:
                         mu_i[lane] = ti.max(mu_i[lane], mm)
             for lane in ti.static(range(LANES)):
                 i = i0 + lane
-                drho[i], xsph[i], a[i], mu[i] = d[lane], s_x[lane], acc[lane], mu_i[lane]
+                drho[i], xsph_out[i], a_out[i], mu[i] = d[lane], s_x[lane], acc[lane], mu_i[lane]
 
     candidates = 0
     for i in range(n):
@@ -198,8 +153,9 @@ def main() -> None:
             candidates += start[col + 3] - start[col - 2]
     print(f"{n} particles, {candidates / n:.0f} candidates a particle (gather), "
           f"{args.threads} thread(s)")
-    for name, kernel in (("gather", gather), ("blocks, written out", blocks_written_out),
-                         ("blocks, through pair()", blocks_through_pair)):
+    for name, kernel in (("gather", gather),
+                         ("blocks, sums stored x, y, x, y", lambda: blocks(xsph, a)),
+                         ("blocks, sums stored x..., y...", lambda: blocks(xsph_soa, a_soa))):
         kernel()
         ti.sync()
         times = []
@@ -209,7 +165,7 @@ def main() -> None:
                 kernel()
             ti.sync()
             times.append((time.perf_counter() - tic) / 20)
-        print(f"{name:23s} median {statistics.median(times) * 1e3:6.2f} ms  "
+        print(f"{name:31s} median {statistics.median(times) * 1e3:6.2f} ms  "
               f"min {min(times) * 1e3:6.2f} ms  drho[1000] {drho[1000]:.4f}")
 
 
