@@ -4,38 +4,44 @@
     python benchmarks/pair_lanes.py [--threads 1] [--repeats 7]
 
 The wave scheme's pair terms (Wendland C2 at h = 2.5 dx, continuity with density diffusion,
-XSPH, pressure and laminar viscosity, the time step's mu) on a jittered lattice of 12,000
-particles sorted into cells h wide, summed three ways for every particle:
+XSPH, pressure and laminar viscosity, the time step's mu; the solver's own functions) on a
+jittered lattice of 12,000 particles sorted into cells h wide, summed three ways for every
+particle:
 
 - ``gather``: one particle at a time over the five column ranges of cells around it, a branch
   on r < 2h (the scalar code LLVM makes of the solver's gather pass);
-- ``blocks``: eight particles of one column at a time over the union of their ranges, the
-  pair evaluated for each of the eight in a loop unrolled at compile time and the sums kept
-  in local vectors, so that LLVM's SLP vectoriser can put the eight pairs in one AVX2
-  register; pairs beyond 2h are evaluated at r = 1 m with W and grad W selected to 0. Twice,
-  with the sums of 2-vectors stored particle by particle (x, y, x, y, ...) and component by
-  component (``ti.Layout.SOA``): the vectoriser takes the eight copies only in the second
-  (it starts from stores to neighbouring addresses).
+- ``blocks``: eight neighbouring particles of the cell order at a time over the union of their
+  ranges (a block that reaches into the next column searches the first one's: a timing test,
+  not the solver's sums), the pair evaluated for each of the eight in a loop unrolled at
+  compile time and the sums kept in local vectors, so that LLVM's SLP vectoriser can put the
+  eight pairs in one AVX2 register; pairs beyond 2h are evaluated at r = 1 m with W and grad
+  W selected to 0. Twice, with the sums of 2-vectors stored particle by particle (x, y, x, y,
+  ...) and component by component (``ti.Layout.SOA``): the vectoriser takes the eight copies
+  only in the second (it starts from stores to neighbouring addresses).
 
-It prints the time per call (median and minimum of the repeats) and per (particle, candidate)
-evaluation. docs/performance.md "Eight pairs at a time" has what it gave and why the solver
-does not use it. The solver's own pass is timed by ``benchmarks/case_step.py``.
+It prints the candidates a particle has and, per way, the time per call (median and minimum
+of the repeats) and one particle's d rho/dt, the same in all three. docs/performance.md
+"Eight pairs at a time" has what it gave and why the solver does not use it. The solver's own
+pass is timed by ``benchmarks/case_step.py``.
 """
 
 import argparse
-import math
 import statistics
 import time
 
 import numpy as np
 import taichi as ti
 
+from taichi_sph.sph.density_diffusion import density_diffusion
+from taichi_sph.sph.kernel import wendland_W_and_grad_W
+from taichi_sph.sph.viscosity import PHI2_OVER_H2, laminar_viscosity
+from taichi_sph.sph.xsph import xsph
+
 DX = 0.01
 H = 2.5 * DX
 NX, NY = 200, 60
 LANES = 8
-SIGMA = 7.0 / (4.0 * math.pi * H * H)
-PHI2, NU, DELTA, C0, G, RHO0 = 0.01 * H * H, 1e-4, 0.1, 20.0, 9.81, 1000.0
+NU, DELTA, C0, G, RHO0 = 1e-4, 0.1, 20.0, 9.81, 1000.0
 
 
 def lattice():
@@ -55,23 +61,21 @@ def lattice():
 
 @ti.func
 def pair(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j, m_j, V_j):
-    """The pair's shares: d rho/dt, XSPH, du/dt and mu (zeros unless inside)."""
+    """The pair's shares through the solver's own term functions: d rho/dt (eq. 6 and
+    delta-SPH), XSPH, du/dt (eq. 7 and the laminar viscosity) and mu; zeros unless inside.
+    W and grad W are selected to 0 (a pair outside is evaluated at r = 1 m to stay finite)."""
     r2s = ti.select(inside, r2, 1.0)
     inv_r = ti.rsqrt(r2s)
-    q = r2s * inv_r * (1.0 / H)
-    s = ti.max(1.0 - 0.5 * q, 0.0)
-    s3 = s * s * s
-    w = ti.select(inside, SIGMA * s3 * s * (2.0 * q + 1.0), 0.0)
-    gW = ti.select(inside, -5.0 * SIGMA / H * q * s3 * inv_r, 0.0) * r
-    inv_r2_phi2 = 1.0 / (r2s + PHI2)
+    w, gW = wendland_W_and_grad_W(r, r2s * inv_r, inv_r, H)
+    w, gW = ti.select(inside, w, 0.0), ti.select(inside, gW, ti.Vector([0.0, 0.0]))
+    inv_r2_phi2 = 1.0 / (r2s + PHI2_OVER_H2 * H * H)
     inv_rhobar = 2.0 / (rho_i + rho_j)
-    r_dot_gW = r.dot(gW)
-    drho = m_j * u_ij.dot(gW) + (2.0 * DELTA * H * C0 * (rho_i - rho_j + RHO0 * G * r[1] / C0**2)
-                                 * r_dot_gW * inv_r2_phi2 * V_j)
-    xsph = -m_j * inv_rhobar * w * u_ij
-    a = -m_j * (P_i + P_j) * gW + 2.0 * NU * m_j * inv_rhobar * r_dot_gW * inv_r2_phi2 * u_ij
+    drho = m_j * u_ij.dot(gW) + density_diffusion(rho_i, rho_j, V_j, r, gW, inv_r2_phi2, DELTA,
+                                                  H, C0, RHO0, G)
+    a = -m_j * (P_i + P_j) * gW + laminar_viscosity(u_ij, r.dot(gW), m_j, inv_rhobar,
+                                                    inv_r2_phi2, NU)
     mu = ti.select(inside, ti.abs(u_ij.dot(r)) * inv_r2_phi2, 0.0)
-    return drho, xsph, a, mu
+    return drho, xsph(u_ij, m_j, inv_rhobar, w), a, mu
 
 
 def main() -> None:
@@ -146,11 +150,8 @@ def main() -> None:
                 i = i0 + lane
                 drho[i], xsph_out[i], a_out[i], mu[i] = d[lane], s_x[lane], acc[lane], mu_i[lane]
 
-    candidates = 0
-    for i in range(n):
-        for c in range(-2, 3):
-            col = (cxy[i, 0] + c) * ny + cxy[i, 1]
-            candidates += start[col + 3] - start[col - 2]
+    cols = (cxy[:, :1] + np.arange(-2, 3)) * ny + cxy[:, 1:]  # the five columns' centre cells
+    candidates = (start[cols + 3] - start[cols - 2]).sum()
     print(f"{n} particles, {candidates / n:.0f} candidates a particle (gather), "
           f"{args.threads} thread(s)")
     for name, kernel in (("gather", gather),
