@@ -45,7 +45,8 @@ NU, DELTA, C0, G, RHO0 = 1e-4, 0.1, 20.0, 9.81, 1000.0
 
 
 def lattice():
-    """A jittered lattice in cell order: positions, cell coordinates, cell starts, ny."""
+    """A jittered lattice in cell order: positions, cell coordinates, cell starts, the number
+    of rows and of columns of cells, and the random generator that made it."""
     rng = np.random.default_rng(0)
     gx, gy = np.meshgrid(np.arange(NX), np.arange(NY), indexing="ij")
     pos = (np.stack([gx.ravel() + 0.5, gy.ravel() + 0.5], 1) * DX
@@ -54,9 +55,31 @@ def lattice():
     ny = int(cxy[:, 1].max()) + 3
     cid = cxy[:, 0] * ny + cxy[:, 1]
     order = np.argsort(cid, kind="stable")
-    n_cells = (int(cxy[:, 0].max()) + 3) * ny
-    start = np.searchsorted(cid[order], np.arange(n_cells + 1)).astype(np.int32)
-    return pos[order], cxy[order], start, ny, rng
+    n_cols = int(cxy[:, 0].max()) + 3
+    start = np.searchsorted(cid[order], np.arange(n_cols * ny + 1)).astype(np.int32)
+    return pos[order], cxy[order], start, ny, n_cols, rng
+
+
+def particles(pos, cxy, start, rng):
+    """Fields of the lattice's particles (after ``ti.init``): x, u (random, 0.1 m/s), rho
+    (rho0 + 1 kg/m^3 noise), P / rho^2 (hydrostatic), m, V, the cell coordinates cx, cy and
+    the cell starts."""
+    n = len(pos)
+    x = ti.Vector.field(2, ti.f32, n)
+    u = ti.Vector.field(2, ti.f32, n)
+    rho, P, m, V = (ti.field(ti.f32, n) for _ in range(4))
+    cx, cy, st = ti.field(ti.i32, n), ti.field(ti.i32, n), ti.field(ti.i32, len(start))
+    r_np = RHO0 + rng.normal(0.0, 1.0, n)
+    x.from_numpy(pos.astype(np.float32))
+    u.from_numpy(rng.normal(0.0, 0.1, (n, 2)).astype(np.float32))
+    rho.from_numpy(r_np.astype(np.float32))
+    P.from_numpy((RHO0 * G * (0.6 - pos[:, 1]) / r_np**2).astype(np.float32))
+    m.from_numpy(np.full(n, RHO0 * DX * DX, np.float32))
+    V.from_numpy((RHO0 * DX * DX / r_np).astype(np.float32))
+    cx.from_numpy(cxy[:, 0].copy())
+    cy.from_numpy(cxy[:, 1].copy())
+    st.from_numpy(start)
+    return x, u, rho, P, m, V, cx, cy, st
 
 
 @ti.func
@@ -84,26 +107,13 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=7)
     args = p.parse_args()
     ti.init(arch=ti.cpu, cpu_max_num_threads=args.threads, offline_cache=False)
-    pos, cxy, start, ny, rng = lattice()
+    pos, cxy, start, ny, _, rng = lattice()
     n = len(pos)
-    x = ti.Vector.field(2, ti.f32, n)
-    u = ti.Vector.field(2, ti.f32, n)
-    rho, P, m, V = (ti.field(ti.f32, n) for _ in range(4))
-    cx, cy, st = ti.field(ti.i32, n), ti.field(ti.i32, n), ti.field(ti.i32, len(start))
+    x, u, rho, P, m, V, cx, cy, st = particles(pos, cxy, start, rng)
     drho, mu = ti.field(ti.f32, n), ti.field(ti.f32, n)
     xsph, a = ti.Vector.field(2, ti.f32, n), ti.Vector.field(2, ti.f32, n)  # x, y, x, y, ...
     xsph_soa = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)  # all x, then all y
     a_soa = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
-    r_np = RHO0 + rng.normal(0.0, 1.0, n)
-    x.from_numpy(pos.astype(np.float32))
-    u.from_numpy(rng.normal(0.0, 0.1, (n, 2)).astype(np.float32))
-    rho.from_numpy(r_np.astype(np.float32))
-    P.from_numpy((RHO0 * G * (0.6 - pos[:, 1]) / r_np**2).astype(np.float32))
-    m.from_numpy(np.full(n, RHO0 * DX * DX, np.float32))
-    V.from_numpy((RHO0 * DX * DX / r_np).astype(np.float32))
-    cx.from_numpy(cxy[:, 0].copy())
-    cy.from_numpy(cxy[:, 1].copy())
-    st.from_numpy(start)
 
     @ti.kernel
     def gather():

@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Eight particles against one neighbour at a time, each pair evaluated once: a standalone test.
 
-    python benchmarks/symmetric_lanes.py [--threads 1] [--repeats 7]
+    python benchmarks/symmetric_lanes.py [--threads 1] [--repeats 7] [--c]
 
 The question left by ``pair_lanes.py`` (docs/performance.md "Eight pairs at a time"): its
 blocks put eight pairs in one AVX2 register but evaluate every pair from both sides, about
@@ -9,7 +9,7 @@ five times over in the solver; can a block of a *symmetric* pass, which evaluate
 once and gives the neighbour its share too, keep the lanes? The same jittered lattice and the
 same pair terms (Wendland C2 at h = 2.5 dx, continuity with density diffusion, XSPH, pressure
 and laminar viscosity, the time step's mu; the solver's own term functions at unit partner
-mass, as symmetric_pass.py ``_fluid_pair`` uses them), summed three ways:
+mass, as symmetric_pass.py ``_fluid_pair`` uses them), summed three (or four) ways:
 
 - ``symmetric``: one particle at a time, its pairs with the particles after it in its column
   of cells (up to C = 2 cells above) and in the two columns of cells to its right (2 cells
@@ -22,51 +22,41 @@ mass, as symmetric_pass.py ``_fluid_pair`` uses them), summed three ways:
   once per candidate. A lane whose candidate is not its pair (beyond 2h, not after it in the
   column, or a lane past the column's end) is evaluated at r = 1 m with W and grad W selected
   to 0, so the eight copies are the same instructions;
-- ``gather`` (as in pair_lanes.py), for the sums to check against.
+- ``gather`` (as in pair_lanes.py), for the sums to check against;
+- with ``--c``, ``symmetric, C``: the symmetric way in C (symmetric_pass.c, compiled with
+  gcc -O3 -march=native -ffast-math and OpenMP on ``--threads``), on numpy copies of the same
+  state: what the pass costs outside Taichi.
 
 Columns of cells run in two parities of strips two columns wide, each parity's strips cut
 into one run a thread, as in the solver, so the symmetric ways are race-free on any thread
 count. Every sum into a field is written ``f[i] = f[i] + ...``: inside a parallel loop
 Taichi compiles a field's ``+=`` to an atomic add (a compare-and-swap loop for floats) unless
 the index is the loop's own, which made the scalar symmetric way three times slower.
-It prints the time per call (median and minimum of the repeats, each the mean of 20 calls)
-and the largest difference of each way's d rho/dt and du/dt from the gather's, relative to
-their largest magnitude. docs/performance.md has the numbers it gave.
+It prints the time per call (median and minimum of the repeats, each the mean of 20 calls;
+the ways take turns, repeat by repeat) and the largest difference of each way's d rho/dt and
+du/dt from the gather's, relative to their largest magnitude. docs/performance.md has the
+numbers it gave.
 """
 
 import argparse
+import ctypes
+import os
 import statistics
+import subprocess
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import taichi as ti
+from pair_lanes import C0, DELTA, LANES, NU, RHO0, G, H, lattice, particles  # the same lattice
 
 from taichi_sph.sph.density_diffusion import density_diffusion
 from taichi_sph.sph.kernel import wendland_W_and_grad_W
 from taichi_sph.sph.viscosity import PHI2_OVER_H2, laminar_viscosity
 from taichi_sph.sph.xsph import xsph
 
-DX = 0.01
-H = 2.5 * DX
-NX, NY = 200, 60
-LANES = 8
 C = 2  # cells of h across the support's radius 2h
-NU, DELTA, C0, G, RHO0 = 1e-4, 0.1, 20.0, 9.81, 1000.0
-
-
-def lattice():
-    """A jittered lattice in cell order: positions, cell coordinates, cell starts, ny."""
-    rng = np.random.default_rng(0)
-    gx, gy = np.meshgrid(np.arange(NX), np.arange(NY), indexing="ij")
-    pos = (np.stack([gx.ravel() + 0.5, gy.ravel() + 0.5], 1) * DX
-           + rng.normal(0.0, 0.05 * DX, (NX * NY, 2)))
-    cxy = np.floor((pos - pos.min(0) + 2 * H) / H).astype(np.int32)
-    ny = int(cxy[:, 1].max()) + 3
-    cid = cxy[:, 0] * ny + cxy[:, 1]
-    order = np.argsort(cid, kind="stable")
-    n_cols = int(cxy[:, 0].max()) + 3
-    start = np.searchsorted(cid[order], np.arange(n_cols * ny + 1)).astype(np.int32)
-    return pos[order], cxy[order], start, ny, n_cols, rng
 
 
 @ti.func
@@ -89,31 +79,45 @@ def factors(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j):
     return drho, diff, xsph(u_ij, 1.0, inv_rhobar, w), a, mu
 
 
+def c_way(threads, x, u, rho, P, m, V, cy, start, ny, n_cols):
+    """symmetric_pass.c compiled with gcc -O3 -march=native (fast math, as Taichi compiles),
+    OpenMP on ``threads``: the run and the result functions of its way, on numpy arrays."""
+    build = Path(tempfile.mkdtemp())
+    consts = dict(H=H, C=C, NU=NU, DELTA=DELTA, C0=C0, G=G, RHO0=RHO0)
+    subprocess.run(["gcc", "-O3", "-march=native", "-ffast-math", "-fopenmp", "-shared",
+                    "-fPIC", *(f"-D{k}={v!r}f" if k != "C" else f"-DC={v}"
+                               for k, v in consts.items()),
+                    str(Path(__file__).with_name("symmetric_pass.c")), "-o",
+                    str(build / "symmetric_pass.so")], check=True)
+    os.environ["OMP_NUM_THREADS"] = str(threads)
+    lib = ctypes.CDLL(str(build / "symmetric_pass.so"))
+    n = len(rho)
+    ins = [np.ascontiguousarray(v) for v in (cy, start.astype(np.int32), x, u, rho, P, m, V)]
+    outs = [np.zeros(n, np.float32), np.zeros((n, 2), np.float32),
+            np.zeros((n, 2), np.float32), np.zeros(n, np.float32)]
+    args = [ctypes.c_int(n), ctypes.c_int(ny), ctypes.c_int(n_cols)] + [
+        v.ctypes.data_as(ctypes.c_void_p) for v in ins + outs]
+
+    def run():
+        lib.symmetric(*args)
+
+    return run, lambda: np.concatenate([outs[0][:, None], outs[2]], 1)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--repeats", type=int, default=7)
+    p.add_argument("--c", action="store_true",
+                   help="also the symmetric way in C (symmetric_pass.c; needs gcc)")
     args = p.parse_args()
     ti.init(arch=ti.cpu, cpu_max_num_threads=args.threads, offline_cache=False)
     pos, cxy, start, ny, n_cols, rng = lattice()
     n = len(pos)
-    x = ti.Vector.field(2, ti.f32, n)
-    u = ti.Vector.field(2, ti.f32, n)
-    rho, P, m, V = (ti.field(ti.f32, n) for _ in range(4))
-    cx, cy, st = ti.field(ti.i32, n), ti.field(ti.i32, n), ti.field(ti.i32, len(start))
+    x, u, rho, P, m, V, cx, cy, st = particles(pos, cxy, start, rng)
     drho, mu = ti.field(ti.f32, n), ti.field(ti.f32, n)
     s_xsph = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
     a = ti.Vector.field(2, ti.f32, n, layout=ti.Layout.SOA)
-    r_np = RHO0 + rng.normal(0.0, 1.0, n)
-    x.from_numpy(pos.astype(np.float32))
-    u.from_numpy(rng.normal(0.0, 0.1, (n, 2)).astype(np.float32))
-    rho.from_numpy(r_np.astype(np.float32))
-    P.from_numpy((RHO0 * G * (0.6 - pos[:, 1]) / r_np**2).astype(np.float32))
-    m.from_numpy(np.full(n, RHO0 * DX * DX, np.float32))
-    V.from_numpy((RHO0 * DX * DX / r_np).astype(np.float32))
-    cx.from_numpy(cxy[:, 0].copy())
-    cy.from_numpy(cxy[:, 1].copy())
-    st.from_numpy(start)
     n_strips = (n_cols + 1) // 2
     counts = np.diff(start[::ny])
     blocks = (counts + LANES - 1) // LANES
@@ -279,28 +283,34 @@ def main() -> None:
         two_parities(symmetric_blocks)()
         lanes_out()
 
-    ways = (("gather", gather), ("symmetric", two_parities(symmetric)),
-            ("symmetric blocks", blocks_run))
+    def fields():
+        return np.concatenate([drho.to_numpy()[:, None], a.to_numpy()], 1)
+
+    ways = [("gather", gather, fields), ("symmetric", two_parities(symmetric), fields),
+            ("symmetric blocks", blocks_run, fields)]
+    if args.c:
+        ways.append(("symmetric, C",) + c_way(args.threads, x.to_numpy(), u.to_numpy(),
+                                               rho.to_numpy(), P.to_numpy(), m.to_numpy(),
+                                               V.to_numpy(), cy.to_numpy(), start, ny, n_cols))
     print(f"{n} particles, {args.threads} thread(s)")
-    ref = None
-    for name, run in ways:
+    results, times = [], [[] for _ in ways]
+    for _, run, result in ways:
         run()
         ti.sync()
-        got = np.concatenate([drho.to_numpy()[:, None], a.to_numpy()], 1)
-        if ref is None:
-            ref = got
-        err = np.abs(got - ref).max(0) / np.abs(ref).max(0)
-        times = []
-        for _ in range(args.repeats):
+        results.append(result())
+    ref = results[0]
+    for _ in range(args.repeats):  # the ways in turn, so that a change of the machine's
+        for k, (_, run, _) in enumerate(ways):  # speed falls on all of them alike
             tic = time.perf_counter()
             for _ in range(20):
                 run()
             ti.sync()
-            times.append((time.perf_counter() - tic) / 20)
-        print(f"{name:17s} median {statistics.median(times) * 1e3:6.2f} ms  "
-              f"min {min(times) * 1e3:6.2f} ms  difference from gather: d rho/dt {err[0]:.1e}, "
+            times[k].append((time.perf_counter() - tic) / 20)
+    for (name, _, _), got, t in zip(ways, results, times):
+        err = np.abs(got - ref).max(0) / np.abs(ref).max(0)
+        print(f"{name:17s} median {statistics.median(t) * 1e3:6.2f} ms  "
+              f"min {min(t) * 1e3:6.2f} ms  difference from gather: d rho/dt {err[0]:.1e}, "
               f"du/dt {err[1]:.1e} {err[2]:.1e}")
-
 
 if __name__ == "__main__":
     main()
