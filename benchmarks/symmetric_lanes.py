@@ -41,6 +41,7 @@ numbers it gave.
 import argparse
 import ctypes
 import os
+import shutil
 import statistics
 import subprocess
 import tempfile
@@ -80,8 +81,9 @@ def factors(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j):
 
 
 def c_way(threads, x, u, rho, P, m, V, cy, start, ny, n_cols):
-    """symmetric_pass.c compiled with gcc -O3 -march=native (fast math, as Taichi compiles),
-    OpenMP on ``threads``: the run and the result functions of its way, on numpy arrays."""
+    """symmetric_pass.c compiled with gcc -O3 -march=native -ffast-math (which, unlike
+    Taichi's fast math, lets the compiler fuse multiply-adds: docs/taichi.md) and OpenMP on
+    ``threads``: the run and the result functions of its way, on numpy arrays."""
     build = Path(tempfile.mkdtemp())
     consts = dict(H=H, C=C, NU=NU, DELTA=DELTA, C0=C0, G=G, RHO0=RHO0)
     subprocess.run(["gcc", "-O3", "-march=native", "-ffast-math", "-fopenmp", "-shared",
@@ -91,6 +93,7 @@ def c_way(threads, x, u, rho, P, m, V, cy, start, ny, n_cols):
                     str(build / "symmetric_pass.so")], check=True)
     os.environ["OMP_NUM_THREADS"] = str(threads)
     lib = ctypes.CDLL(str(build / "symmetric_pass.so"))
+    shutil.rmtree(build)  # loaded: the file is no longer needed
     n = len(rho)
     ins = [np.ascontiguousarray(v) for v in (cy, start.astype(np.int32), x, u, rho, P, m, V)]
     outs = [np.zeros(n, np.float32), np.zeros((n, 2), np.float32),
