@@ -83,16 +83,21 @@ def particles(pos, cxy, start, rng):
 
 
 @ti.func
-def pair(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j, m_j, V_j):
-    """The pair's shares through the solver's own term functions: d rho/dt (eq. 6 and
-    delta-SPH), XSPH, du/dt (eq. 7 and the laminar viscosity) and mu; zeros unless inside.
-    W and grad W are selected to 0 (a pair outside is evaluated at r = 1 m to stay finite)."""
+def pair_kernel(r, r2, inside, rho_i, rho_j):
+    """The pair's W, grad W, 1 / (r^2 + phi^2) and 1 / rhobar; W and grad W selected to 0
+    unless inside (a pair outside is evaluated at r = 1 m to stay finite)."""
     r2s = ti.select(inside, r2, 1.0)
     inv_r = ti.rsqrt(r2s)
     w, gW = wendland_W_and_grad_W(r, r2s * inv_r, inv_r, H)
     w, gW = ti.select(inside, w, 0.0), ti.select(inside, gW, ti.Vector([0.0, 0.0]))
-    inv_r2_phi2 = 1.0 / (r2s + PHI2_OVER_H2 * H * H)
-    inv_rhobar = 2.0 / (rho_i + rho_j)
+    return w, gW, 1.0 / (r2s + PHI2_OVER_H2 * H * H), 2.0 / (rho_i + rho_j)
+
+
+@ti.func
+def pair(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j, m_j, V_j):
+    """The pair's shares through the solver's own term functions: d rho/dt (eq. 6 and
+    delta-SPH), XSPH, du/dt (eq. 7 and the laminar viscosity) and mu; zeros unless inside."""
+    w, gW, inv_r2_phi2, inv_rhobar = pair_kernel(r, r2, inside, rho_i, rho_j)
     drho = m_j * u_ij.dot(gW) + density_diffusion(rho_i, rho_j, V_j, r, gW, inv_r2_phi2, DELTA,
                                                   H, C0, RHO0, G)
     a = -m_j * (P_i + P_j) * gW + laminar_viscosity(u_ij, r.dot(gW), m_j, inv_rhobar,

@@ -6,10 +6,11 @@
 The question left by ``pair_lanes.py`` (docs/performance.md "Eight pairs at a time"): its
 blocks put eight pairs in one AVX2 register but evaluate every pair from both sides, about
 five times over in the solver; can a block of a *symmetric* pass, which evaluates each pair
-once and gives the neighbour its share too, keep the lanes? The same jittered lattice and the
-same pair terms (Wendland C2 at h = 2.5 dx, continuity with density diffusion, XSPH, pressure
-and laminar viscosity, the time step's mu; the solver's own term functions at unit partner
-mass, as symmetric_pass.py ``_fluid_pair`` uses them), summed three (or four) ways:
+once and gives the neighbour its share too, keep the lanes? The same jittered lattice
+(pair_lanes.py's ``lattice``, ``particles`` and ``pair_kernel``) and the same pair terms
+(Wendland C2 at h = 2.5 dx, continuity with density diffusion, XSPH, pressure and laminar
+viscosity, the time step's mu; the solver's own term functions at unit partner mass, as
+symmetric_pass.py ``_fluid_pair`` uses them), summed three (or four) ways:
 
 - ``symmetric``: one particle at a time, its pairs with the particles after it in its column
   of cells (up to C = 2 cells above) and in the two columns of cells to its right (2 cells
@@ -50,11 +51,10 @@ from pathlib import Path
 
 import numpy as np
 import taichi as ti
-from pair_lanes import C0, DELTA, LANES, NU, RHO0, G, H, lattice, particles  # the same lattice
+from pair_lanes import C0, DELTA, LANES, NU, RHO0, G, H, lattice, pair_kernel, particles
 
 from taichi_sph.sph.density_diffusion import density_diffusion
-from taichi_sph.sph.kernel import wendland_W_and_grad_W
-from taichi_sph.sph.viscosity import PHI2_OVER_H2, laminar_viscosity
+from taichi_sph.sph.viscosity import laminar_viscosity
 from taichi_sph.sph.xsph import xsph
 
 C = 2  # cells of h across the support's radius 2h
@@ -66,12 +66,7 @@ def factors(r, r2, inside, u_ij, rho_i, rho_j, P_i, P_j):
     same with the partner's mass and the opposite sign (symmetric_pass.py ``_fluid_pair``):
     d rho/dt (eq. 6), delta-SPH, XSPH, du/dt (eq. 7 and the laminar viscosity) and mu; zeros
     unless inside."""
-    r2s = ti.select(inside, r2, 1.0)
-    inv_r = ti.rsqrt(r2s)
-    w, gW = wendland_W_and_grad_W(r, r2s * inv_r, inv_r, H)
-    w, gW = ti.select(inside, w, 0.0), ti.select(inside, gW, ti.Vector([0.0, 0.0]))
-    inv_r2_phi2 = 1.0 / (r2s + PHI2_OVER_H2 * H * H)
-    inv_rhobar = 2.0 / (rho_i + rho_j)
+    w, gW, inv_r2_phi2, inv_rhobar = pair_kernel(r, r2, inside, rho_i, rho_j)
     drho = u_ij.dot(gW)
     diff = density_diffusion(rho_i, rho_j, 1.0, r, gW, inv_r2_phi2, DELTA, H, C0, RHO0, G)
     a = -(P_i + P_j) * gW + laminar_viscosity(u_ij, r.dot(gW), 1.0, inv_rhobar, inv_r2_phi2,
