@@ -90,7 +90,7 @@ def c_way(threads, x, u, rho, P, m, V, cy, start, ny, n_cols):
     lib = ctypes.CDLL(str(build / "symmetric_pass.so"))
     shutil.rmtree(build)  # loaded: the file is no longer needed
     n = len(rho)
-    ins = [np.ascontiguousarray(v) for v in (cy, start.astype(np.int32), x, u, rho, P, m, V)]
+    ins = [np.ascontiguousarray(v) for v in (cy, start, x, u, rho, P, m, V)]
     outs = [np.zeros(n, np.float32), np.zeros((n, 2), np.float32),
             np.zeros((n, 2), np.float32), np.zeros(n, np.float32)]
     args = [ctypes.c_int(n), ctypes.c_int(ny), ctypes.c_int(n_cols)] + [
@@ -277,8 +277,10 @@ def main() -> None:
             kernel(1)
         return run
 
+    blocks_parities = two_parities(symmetric_blocks)
+
     def blocks_run():
-        two_parities(symmetric_blocks)()
+        blocks_parities()
         lanes_out()
 
     def fields():
@@ -309,6 +311,7 @@ def main() -> None:
         print(f"{name:17s} median {statistics.median(t) * 1e3:6.2f} ms  "
               f"min {min(t) * 1e3:6.2f} ms  difference from gather: d rho/dt {err[0]:.1e}, "
               f"du/dt {err[1]:.1e} {err[2]:.1e}")
+
 
 if __name__ == "__main__":
     main()
